@@ -1,0 +1,198 @@
+//! Equations of motion, Eq. (1) with M replaced by M + M_A (Sec. IV.A):
+//! (M + M_A) [vdot; wdot] = sum of the terms below, evaluated in this fixed order:
+//! gravity, buoyancy, rigid-body inertial, added-mass coupling (Munk), steady-wind added-mass
+//! correction, hull viscous crossflow, fin normal forces, fin-induced force on the hull, hull and
+//! fin axial drag, control surfaces, thrust, external (trim aid) force.
+//!
+//! The state is owned by the caller. Attitude is a unit quaternion (body to NED), so no manoeuvre
+//! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
+
+use crate::model::Model;
+use crate::terms::control_surface::SurfaceCommands;
+use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Inertial velocity of the CV in body axes (u, v, w), m/s.
+    pub velocity_m_s: Vector3<f64>,
+    /// Body rates (p, q, r), rad/s.
+    pub omega_rad_s: Vector3<f64>,
+    /// Rotation from body to NED axes.
+    pub attitude: UnitQuaternion<f64>,
+    /// Position of the CV in NED (m).
+    pub position_ned_m: Vector3<f64>,
+}
+
+impl State {
+    /// At rest, level, at the origin.
+    pub fn rest() -> State {
+        State {
+            velocity_m_s: Vector3::zeros(),
+            omega_rad_s: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            position_ned_m: Vector3::zeros(),
+        }
+    }
+
+    /// (roll phi, pitch theta, yaw psi) in rad, 3-2-1 sequence.
+    pub fn euler(&self) -> (f64, f64, f64) {
+        self.attitude.euler_angles()
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.velocity_m_s.iter().all(|v| v.is_finite())
+            && self.omega_rad_s.iter().all(|v| v.is_finite())
+            && self.attitude.coords.iter().all(|v| v.is_finite())
+            && self.position_ned_m.iter().all(|v| v.is_finite())
+    }
+}
+
+/// Time derivative of a [`State`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateDot {
+    pub velocity: Vector3<f64>,
+    pub omega: Vector3<f64>,
+    /// dq/dt of the attitude quaternion.
+    pub attitude: Quaternion<f64>,
+    pub position: Vector3<f64>,
+}
+
+/// Control inputs. Angles in rad; thrust in N (total, split by the thrusters' shares).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    /// Elevator, positive trailing edge down.
+    pub elevator_rad: f64,
+    /// Rudder, positive trailing edge left.
+    pub rudder_rad: f64,
+    /// Aileron (differential flap) command, for vehicles whose flaps mix it.
+    pub aileron_rad: f64,
+    pub thrust_n: f64,
+    /// Thrust vectoring angle, positive tilting thrust upwards.
+    pub vectoring_rad: f64,
+    /// An explicitly named external force and moment (the paper's "control force and moment" used
+    /// to hold a trim the controls cannot), body axes about the CV.
+    pub external: Wrench,
+}
+
+impl Inputs {
+    pub fn surfaces(&self) -> SurfaceCommands {
+        SurfaceCommands { elevator: self.elevator_rad, rudder: self.rudder_rad, aileron: self.aileron_rad }
+    }
+}
+
+/// Every term's force and moment, by name (body axes, about the CV).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Terms {
+    pub gravity: Wrench,
+    pub buoyancy: Wrench,
+    pub inertial: Wrench,
+    pub added_mass_coupling: Wrench,
+    pub added_mass_wind: Wrench,
+    pub hull_viscous: Wrench,
+    pub fin_normal: Wrench,
+    pub fin_downwash_on_hull: Wrench,
+    pub axial_drag_hull: Wrench,
+    pub axial_drag_fins: Wrench,
+    pub control_surfaces: Wrench,
+    pub thrust: Wrench,
+    pub external: Wrench,
+}
+
+impl Terms {
+    /// (name, wrench) in the fixed evaluation order.
+    pub fn named(&self) -> [(&'static str, Wrench); 13] {
+        [
+            ("gravity", self.gravity),
+            ("buoyancy", self.buoyancy),
+            ("inertial", self.inertial),
+            ("added_mass_coupling", self.added_mass_coupling),
+            ("added_mass_wind", self.added_mass_wind),
+            ("hull_viscous", self.hull_viscous),
+            ("fin_normal", self.fin_normal),
+            ("fin_downwash_on_hull", self.fin_downwash_on_hull),
+            ("axial_drag_hull", self.axial_drag_hull),
+            ("axial_drag_fins", self.axial_drag_fins),
+            ("control_surfaces", self.control_surfaces),
+            ("thrust", self.thrust),
+            ("external", self.external),
+        ]
+    }
+
+    pub fn total(&self) -> Wrench {
+        self.named().iter().fold(Wrench::ZERO, |a, (_, w)| a + *w)
+    }
+}
+
+impl Model {
+    /// Wind in body axes.
+    #[inline]
+    pub fn wind_body(&self, s: &State) -> Vector3<f64> {
+        s.attitude.inverse_transform_vector(&self.wind_ned)
+    }
+
+    /// The air-relative motion of the CV.
+    #[inline]
+    pub fn air_motion(&self, s: &State) -> AirMotion {
+        AirMotion { v_air: s.velocity_m_s - self.wind_body(s), omega: s.omega_rad_s }
+    }
+
+    /// Every term at a state and input.
+    pub fn terms(&self, s: &State, u: &Inputs) -> Terms {
+        let down = s.attitude.inverse_transform_vector(&Vector3::z());
+        let wind_b = self.wind_body(s);
+        let air = AirMotion { v_air: s.velocity_m_s - wind_b, omega: s.omega_rad_s };
+        let rho = self.rho;
+        let cmd = u.surfaces();
+        let mut t = Terms {
+            gravity: gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
+            buoyancy: gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
+            inertial: inertia::inertial(
+                self.mass_kg,
+                &self.cg_m,
+                &self.inertia_cv,
+                &s.velocity_m_s,
+                &s.omega_rad_s,
+            ),
+            added_mass_coupling: added_mass::coupling(&self.added_mass_blocks, &air),
+            added_mass_wind: added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b),
+            hull_viscous: self.crossflow.eval(rho, &air),
+            axial_drag_hull: axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
+            external: u.external,
+            ..Terms::default()
+        };
+        for fin in &self.fins {
+            let flow = fin.aero.flow(rho, &air);
+            t.fin_normal += fin.aero.normal_force(&flow);
+            t.fin_downwash_on_hull += fin.downwash.eval(&fin.aero, &flow);
+            t.axial_drag_fins += fin.aero.axial_drag(rho, &flow);
+            if let Some(flap) = &fin.flap {
+                t.control_surfaces += flap.eval(rho, &flow, flap.deflection(&cmd));
+            }
+        }
+        for th in &self.thrusters {
+            t.thrust += th.eval(u.thrust_n, u.vectoring_rad);
+        }
+        t
+    }
+
+    /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.
+    #[inline]
+    pub fn accelerations(&self, s: &State, u: &Inputs) -> Vector6<f64> {
+        self.total_mass_inverse * self.terms(s, u).total().to_vector()
+    }
+
+    /// The full state derivative.
+    #[inline]
+    pub fn derivative(&self, s: &State, u: &Inputs) -> StateDot {
+        let a = self.accelerations(s, u);
+        let w = s.omega_rad_s;
+        StateDot {
+            velocity: Vector3::new(a[0], a[1], a[2]),
+            omega: Vector3::new(a[3], a[4], a[5]),
+            attitude: s.attitude.quaternion() * Quaternion::from_imag(w) * 0.5,
+            position: s.attitude.transform_vector(&s.velocity_m_s),
+        }
+    }
+}

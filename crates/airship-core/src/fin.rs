@@ -1,0 +1,194 @@
+//! Fin planform geometry and the geometry-only integrals of Eqs. (10), (20) and (22).
+//!
+//! A fin is a flat trapezoid in the plane through the centreline at roll angle Phi_F. In that plane
+//! `s` is the distance from the centreline; the root chord sits at s = R_root (the hull radius at the
+//! root chord's mid-station) and the tip at R_root + span. Unit vectors (body frame):
+//! span direction e_s = (0, sin Phi_F, cos Phi_F), normal n = (0, cos Phi_F, -sin Phi_F)
+//! (Eq. 19: F_y = F_NF cos Phi_F, F_z = -F_NF sin Phi_F).
+
+use crate::factors;
+use crate::hull::Hull;
+use crate::quad;
+use crate::vehicle::{ChordwiseSpec, FinSpec};
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// Chordwise quadrature: points xi (chord fraction) with weights W that already include
+/// dDeltaCp/dalpha, so sum(W) is the section lift slope C_l_alpha (per rad).
+fn chordwise_points(spec: &ChordwiseSpec) -> Vec<(f64, f64)> {
+    match spec {
+        ChordwiseSpec::FlatPlate => {
+            // xi = (1 - cos th)/2 removes the 1/sqrt(xi) leading-edge singularity:
+            // 4 sqrt((1-xi)/xi) dxi = 2 (1 + cos th) dth.
+            quad::points(0.0, PI, 8)
+                .into_iter()
+                .map(|(th, w)| (0.5 * (1.0 - th.cos()), 2.0 * (1.0 + th.cos()) * w))
+                .collect()
+        }
+        ChordwiseSpec::Table { x_over_c, dcp_dalpha } => {
+            quad::points(x_over_c[0], x_over_c[x_over_c.len() - 1], 16)
+                .into_iter()
+                .map(|(xi, w)| (xi, factors::interp_clamped(x_over_c, dcp_dalpha, xi) * w))
+                .collect()
+        }
+    }
+}
+
+/// Spanwise quadrature panels (5 points each).
+const SPAN_PANELS: usize = 8;
+
+#[derive(Debug, Clone)]
+pub struct FinGeometry {
+    pub name: String,
+    pub roll_angle_rad: f64,
+    pub normal: Vector3<f64>,
+    pub span_dir: Vector3<f64>,
+    /// Root and tip distance from the centreline (m).
+    pub s_root_m: f64,
+    pub s_tip_m: f64,
+    pub root_le_station_m: f64,
+    tan_le_sweep: f64,
+    pub root_chord_m: f64,
+    pub tip_chord_m: f64,
+    pub area_m2: f64,
+    /// Exposed panel reflected in the hull surface: 2 span^2 / area.
+    pub effective_aspect_ratio: f64,
+    pub half_chord_sweep_rad: f64,
+    /// Section lift slope int dDeltaCp/dalpha dxi (2 pi for the flat plate).
+    pub section_lift_slope: f64,
+    /// Quarter-chord point at mid-span (body frame, m from the CV): where alpha_F is taken (Eq. 18).
+    pub reference_point_m: Vector3<f64>,
+    /// Chord at mid-span (m).
+    pub mid_chord_m: f64,
+    /// Eq. (20) integrals of dDeltaCp/dalpha (1 + R^2/s^2) over the planform: plain (m^2),
+    /// times body x (m^3), times s (m^3).
+    pub int_0: f64,
+    pub int_x: f64,
+    pub int_s: f64,
+    /// First and last station covered by the fin.
+    pub station_start_m: f64,
+    pub station_end_m: f64,
+    /// Quadrature of the planform: (station, s, weight incl. chord, dDeltaCp/dalpha and (1+R^2/s^2)).
+    planform: Vec<(f64, f64, f64)>,
+}
+
+impl FinGeometry {
+    pub fn new(spec: &FinSpec, hull: &Hull) -> FinGeometry {
+        let phi = spec.roll_angle_deg.to_radians();
+        let normal = Vector3::new(0.0, phi.cos(), -phi.sin());
+        let span_dir = Vector3::new(0.0, phi.sin(), phi.cos());
+        let s_root = hull.radius(spec.root_le_station_m + 0.5 * spec.root_chord_m);
+        let s_tip = s_root + spec.span_m;
+        let tan_le = spec.le_sweep_deg.to_radians().tan();
+        let area = 0.5 * (spec.root_chord_m + spec.tip_chord_m) * spec.span_m;
+        let aspect = 2.0 * spec.span_m * spec.span_m / area;
+        let half_chord_sweep =
+            (tan_le + (spec.tip_chord_m - spec.root_chord_m) / (2.0 * spec.span_m)).atan();
+        let chord_pts = chordwise_points(&spec.chordwise);
+        let section_lift_slope: f64 = chord_pts.iter().map(|p| p.1).sum();
+        let tip_le = spec.root_le_station_m + spec.span_m * tan_le;
+        let mut g = FinGeometry {
+            name: spec.name.clone(),
+            roll_angle_rad: phi,
+            normal,
+            span_dir,
+            s_root_m: s_root,
+            s_tip_m: s_tip,
+            root_le_station_m: spec.root_le_station_m,
+            tan_le_sweep: tan_le,
+            root_chord_m: spec.root_chord_m,
+            tip_chord_m: spec.tip_chord_m,
+            area_m2: area,
+            effective_aspect_ratio: aspect,
+            half_chord_sweep_rad: half_chord_sweep,
+            section_lift_slope,
+            reference_point_m: Vector3::zeros(),
+            mid_chord_m: 0.0,
+            int_0: 0.0,
+            int_x: 0.0,
+            int_s: 0.0,
+            station_start_m: spec.root_le_station_m.min(tip_le),
+            station_end_m: (spec.root_le_station_m + spec.root_chord_m)
+                .max(tip_le + spec.tip_chord_m),
+            planform: Vec::new(),
+        };
+        let s_mid = 0.5 * (s_root + s_tip);
+        g.mid_chord_m = g.chord(s_mid);
+        let qc_station = g.le_station(s_mid) + 0.25 * g.mid_chord_m;
+        g.reference_point_m = Vector3::new(hull.x_of(qc_station), 0.0, 0.0) + s_mid * span_dir;
+        for (s, ws) in quad::points(s_root, s_tip, SPAN_PANELS) {
+            let c = g.chord(s);
+            let interference = 1.0 + s_root * s_root / (s * s);
+            for &(xi, wc) in &chord_pts {
+                let station = g.le_station(s) + xi * c;
+                g.planform.push((station, s, ws * wc * c * interference));
+            }
+        }
+        for &(station, s, w) in &g.planform {
+            g.int_0 += w;
+            g.int_x += w * hull.x_of(station);
+            g.int_s += w * s;
+        }
+        g
+    }
+
+    /// Leading-edge station at distance s from the centreline.
+    pub fn le_station(&self, s: f64) -> f64 {
+        self.root_le_station_m + (s - self.s_root_m) * self.tan_le_sweep
+    }
+
+    /// Local chord at distance s from the centreline.
+    pub fn chord(&self, s: f64) -> f64 {
+        let t = (s - self.s_root_m) / (self.s_tip_m - self.s_root_m);
+        self.root_chord_m + t * (self.tip_chord_m - self.root_chord_m)
+    }
+
+    /// Largest s covered by the fin at a station, if any (the local semispan b of Eq. 9).
+    pub fn local_semispan(&self, station: f64) -> Option<f64> {
+        // le(s) <= station and le(s) + c(s) >= station are linear in s: intersect with [root, tip].
+        let (mut lo, mut hi) = (self.s_root_m, self.s_tip_m);
+        let span = self.s_tip_m - self.s_root_m;
+        let dc = (self.tip_chord_m - self.root_chord_m) / span;
+        // a + b (s - s_root) <= 0
+        let mut clip = |a: f64, b: f64| {
+            if b.abs() < 1e-12 {
+                if a > 0.0 {
+                    hi = lo - 1.0;
+                }
+            } else if b > 0.0 {
+                hi = hi.min(self.s_root_m - a / b);
+            } else {
+                lo = lo.max(self.s_root_m - a / b);
+            }
+        };
+        clip(self.root_le_station_m - station, self.tan_le_sweep);
+        clip(station - self.root_le_station_m - self.root_chord_m, -(self.tan_le_sweep + dc));
+        (hi >= lo && lo <= self.s_root_m + 1e-9).then_some(hi)
+    }
+
+    /// Eq. (22) kernel integral g(eps) of this fin at a centreline station: the downwash there is
+    /// V (C_L_alpha/C_l_alpha) alpha_F g along the fin's lift direction. See docs/model.md for the
+    /// derivation (a horseshoe vortex per planform element).
+    pub fn downwash_kernel(&self, station: f64) -> f64 {
+        self.planform
+            .iter()
+            .map(|&(st, s, w)| w * downwash_element(station - st, s))
+            .sum()
+    }
+
+    /// Aspect ratio of the plate formed by the fin pair through the hull (tip-to-tip span over the
+    /// mean chord), used for the added-mass efficiency eta_f (Eq. 10).
+    pub fn added_mass_plate_aspect(&self) -> f64 {
+        let mean_chord = self.area_m2 / (self.s_tip_m - self.s_root_m);
+        2.0 * self.s_tip_m / mean_chord
+    }
+}
+
+/// Downwash at the centreline, per unit bound-vortex strength of a planform element
+/// (1/(8 pi d (d - Delta))) with Delta the distance of the point aft of the element and
+/// d = sqrt(Delta^2 + s^2), written in the form that does not cancel far downstream:
+/// (1 + Delta/d) / (8 pi s^2).
+pub fn downwash_element(delta_aft: f64, s: f64) -> f64 {
+    let d = (delta_aft * delta_aft + s * s).sqrt();
+    (1.0 + delta_aft / d) / (8.0 * PI * s * s)
+}

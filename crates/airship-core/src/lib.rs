@@ -1,0 +1,21 @@
+//! Airship flight dynamics after Li & Nahon, "Modeling and Simulation of Airship Dynamics",
+//! J. Guidance, Control, and Dynamics 30(6), 2007.
+//!
+//! No I/O here: a [`vehicle::VehicleSpec`] goes in (deserialised by the caller), a
+//! [`model::Model`] with every geometry-only quantity precomputed comes out, and
+//! [`model::Model::derivative`] / [`model::Model::terms`] evaluate Eq. (1) and each of its terms.
+//! See docs/model.md for every term, its equation and sign convention.
+
+pub mod eom;
+pub mod factors;
+pub mod fin;
+pub mod hull;
+pub mod model;
+pub mod quad;
+pub mod terms;
+pub mod vehicle;
+
+pub use eom::{Inputs, State, StateDot, Terms};
+pub use model::Model;
+pub use terms::Wrench;
+pub use vehicle::{SpecError, VehicleSpec};

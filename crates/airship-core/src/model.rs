@@ -1,0 +1,192 @@
+//! A resolved vehicle: everything that depends only on geometry, mass and environment, computed
+//! once, so that evaluating the equations of motion is a handful of arithmetic per term.
+
+use crate::factors::{self, EtaDCurve, LambFactors};
+use crate::fin::FinGeometry;
+use crate::hull::Hull;
+use crate::terms::added_mass::{self, Blocks};
+use crate::terms::control_surface::{Flap, SurfaceCommands};
+use crate::terms::fin_downwash::DownwashGeometry;
+use crate::terms::fin_normal::FinAero;
+use crate::terms::hull_viscous::CrossflowGeometry;
+use crate::terms::thrust::Thruster;
+use crate::vehicle::{InertiaPoint, SpecError, VehicleSpec};
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+/// One fin with everything its terms need.
+#[derive(Debug, Clone)]
+pub struct FinModel {
+    pub aero: FinAero,
+    pub downwash: DownwashGeometry,
+    pub flap: Option<Flap>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub spec: VehicleSpec,
+    pub hull: Hull,
+    pub lamb: LambFactors,
+    pub rho: f64,
+    pub g: f64,
+    pub wind_ned: Vector3<f64>,
+    pub mass_kg: f64,
+    /// CG relative to the CV (body frame).
+    pub cg_m: Vector3<f64>,
+    /// Inertia tensor about the CV.
+    pub inertia_cv: Matrix3<f64>,
+    /// Rigid-body mass matrix of Eq. (2), about the CV.
+    pub mass_matrix: Matrix6<f64>,
+    pub added_mass_hull: Matrix6<f64>,
+    pub added_mass_fins: Matrix6<f64>,
+    /// M_A = M_AH + M_AF (Eq. 7).
+    pub added_mass: Matrix6<f64>,
+    pub added_mass_blocks: Blocks,
+    /// (M + M_A)^-1.
+    pub total_mass_inverse: Matrix6<f64>,
+    pub crossflow: CrossflowGeometry,
+    /// C_DH0 S_H (m^2).
+    pub hull_axial_cd_area_m2: f64,
+    pub fins: Vec<FinModel>,
+    pub thrusters: Vec<Thruster>,
+}
+
+fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Parallel-axis shift m (|d|^2 I - d d^T).
+fn steiner(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
+    m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
+}
+
+impl Model {
+    pub fn new(spec: &VehicleSpec) -> Result<Model, SpecError> {
+        spec.validate()?;
+        let hull = Hull::new(spec.hull.length_m, spec.hull.max_diameter_m, &spec.hull.profile);
+        let env = &spec.environment;
+        let rho = env.air_density_kg_m3;
+        let lamb = factors::lamb(hull.fineness());
+        let ae = &spec.aerodynamics;
+
+        let m = spec.mass.total_kg;
+        let cg = Vector3::from(spec.mass.cg_m);
+        let j = &spec.mass.inertia_kg_m2;
+        let stated = Matrix3::new(
+            j.ixx, -j.ixy, -j.ixz, -j.ixy, j.iyy, -j.iyz, -j.ixz, -j.iyz, j.izz,
+        );
+        let inertia_cv = match spec.mass.inertia_about {
+            InertiaPoint::Cv => stated,
+            InertiaPoint::Cg => stated + steiner(m, &cg),
+        };
+        let inertia_cg = inertia_cv - steiner(m, &cg);
+        if inertia_cg.symmetric_eigenvalues().min() <= 0.0 {
+            return Err(SpecError {
+                field: "mass.inertia_kg_m2".into(),
+                message: "the inertia tensor about the CG is not positive definite".into(),
+            });
+        }
+        let mut mass_matrix = Matrix6::zeros();
+        mass_matrix.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+        mass_matrix.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-m * skew(&cg)));
+        mass_matrix.fixed_view_mut::<3, 3>(3, 0).copy_from(&(m * skew(&cg)));
+        mass_matrix.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia_cv);
+
+        let geoms: Vec<FinGeometry> = spec.fins.iter().map(|f| FinGeometry::new(f, &hull)).collect();
+        let added_mass_hull = added_mass::hull_matrix(&hull, &lamb, rho);
+        let added_mass_fins =
+            added_mass::fin_matrix(&geoms, &hull, rho, ae.fin_added_mass_efficiency);
+        let added_mass = added_mass_hull + added_mass_fins;
+        let total_mass_inverse = (mass_matrix + added_mass).try_inverse().ok_or(SpecError {
+            field: "mass".into(),
+            message: "the total mass matrix M + M_A is singular".into(),
+        })?;
+
+        let eta = ae.crossflow_eta.unwrap_or_else(|| factors::crossflow_eta(hull.fineness()));
+        let crossflow = CrossflowGeometry::new(&hull, &lamb, eta, ae.crossflow_drag_coefficient);
+        let hull_area = ae.hull_drag_area_m2.unwrap_or(hull.volume_m3.powf(2.0 / 3.0));
+        let total_fin_area: f64 = geoms.iter().map(|g| g.area_m2).sum();
+        let fin_ref_area = ae.fin_drag_area_m2.unwrap_or(total_fin_area);
+
+        let fins = spec
+            .fins
+            .iter()
+            .zip(geoms)
+            .map(|(fs, geom)| {
+                let kappa = fs.lift_slope_ratio.unwrap_or_else(|| {
+                    factors::lift_slope_ratio(geom.effective_aspect_ratio, geom.half_chord_sweep_rad)
+                });
+                let flap = fs.control.as_ref().map(|c| {
+                    let tau = factors::flap_tau(c.chord_ratio);
+                    let k3d = factors::flap_k3d(tau, geom.effective_aspect_ratio);
+                    let s_mid = 0.5 * (geom.s_root_m + geom.s_tip_m);
+                    let dcm = factors::flap_dcm_dcl(c.chord_ratio);
+                    let station = geom.le_station(s_mid) + (0.25 - dcm) * geom.mid_chord_m;
+                    Flap {
+                        gains: SurfaceCommands {
+                            elevator: c.elevator_gain,
+                            rudder: c.rudder_gain,
+                            aileron: c.aileron_gain,
+                        },
+                        max_deflection_rad: c.max_deflection_deg.to_radians(),
+                        cl_delta: kappa * geom.section_lift_slope * tau * k3d,
+                        tau,
+                        k3d,
+                        eta_d: EtaDCurve::new(ae.flap_eta_d, c.chord_ratio),
+                        cd_factor: 1.7 * c.chord_ratio.powf(1.38) * c.chord_ratio,
+                        area_m2: geom.area_m2,
+                        normal: geom.normal,
+                        center_of_pressure_m: Vector3::new(hull.x_of(station), 0.0, 0.0)
+                            + s_mid * geom.span_dir,
+                    }
+                });
+                let share = if total_fin_area > 0.0 { geom.area_m2 / total_fin_area } else { 0.0 };
+                let downwash = DownwashGeometry::new(&geom, &hull);
+                FinModel {
+                    aero: FinAero {
+                        lift_slope_ratio: kappa,
+                        stall_rad: fs.stall_angle_deg.to_radians(),
+                        axial_cd_area_m2: ae.fin_axial_drag_coefficient * fin_ref_area * share,
+                        geom,
+                    },
+                    downwash,
+                    flap,
+                }
+            })
+            .collect();
+
+        Ok(Model {
+            spec: spec.clone(),
+            lamb,
+            rho,
+            g: env.gravity_m_s2,
+            wind_ned: Vector3::from(env.wind_ned_m_s),
+            mass_kg: m,
+            cg_m: cg,
+            inertia_cv,
+            mass_matrix,
+            added_mass_hull,
+            added_mass_fins,
+            added_mass_blocks: Blocks::of(&added_mass),
+            added_mass,
+            total_mass_inverse,
+            crossflow,
+            hull_axial_cd_area_m2: ae.hull_axial_drag_coefficient * hull_area,
+            fins,
+            thrusters: spec.thrusters.iter().map(Thruster::new).collect(),
+            hull,
+        })
+    }
+
+    /// Mass of the displaced air (kg).
+    pub fn displaced_air_kg(&self) -> f64 {
+        self.rho * self.hull.volume_m3
+    }
+
+    /// Reference area volume^(2/3) and length volume^(1/3) of the aerodynamic coefficients.
+    pub fn reference_area_m2(&self) -> f64 {
+        self.hull.volume_m3.powf(2.0 / 3.0)
+    }
+    pub fn reference_length_m(&self) -> f64 {
+        self.hull.volume_m3.cbrt()
+    }
+}

@@ -1,0 +1,106 @@
+//! Added mass: the matrices of the hull (Eq. 8) and of the fins (Eqs. 9-10), and the Kirchhoff
+//! coupling force and moment of Eq. (6), which contains the Munk moment.
+//!
+//! Index order of every 6x6 matrix: u v w p q r (0..5), SI units, about the CV.
+
+use super::{AirMotion, Wrench};
+use crate::factors::{self, LambFactors};
+use crate::fin::FinGeometry;
+use crate::hull::Hull;
+use crate::quad;
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use std::f64::consts::PI;
+
+/// Hull added mass from Lamb's factors (Eq. 8): diag(k1 m', k2 m', k2 m', 0, k' I', k' I'),
+/// m' = rho V, I' = rho int S (x^2 + R^2/4) deps (displaced air's moment of inertia about a
+/// transverse axis through the CV).
+pub fn hull_matrix(hull: &Hull, lamb: &LambFactors, rho: f64) -> Matrix6<f64> {
+    let m_air = rho * hull.volume_m3;
+    let i_air = rho * hull.volume_second_moment_m5;
+    Matrix6::from_diagonal(&Vector6::new(
+        lamb.k1 * m_air,
+        lamb.k2 * m_air,
+        lamb.k2 * m_air,
+        0.0,
+        lamb.k_prime * i_air,
+        lamb.k_prime * i_air,
+    ))
+}
+
+/// Fin part of the 2-D transverse added mass of a section, per fin, for motion along that fin's
+/// normal: half of Eq. (9)'s rho pi (b - R^2/b)^2, which is the value for a fin pair.
+pub fn section_transverse_per_fin(rho: f64, r: f64, b: f64) -> f64 {
+    0.5 * rho * PI * (b - r * r / b).powi(2)
+}
+
+/// Fin part of the 2-D roll added inertia per fin: a quarter of Eq. (9)'s 2 k44 rho b^4 / pi,
+/// the value for four cruciform fins.
+pub fn section_roll_per_fin(rho: f64, r: f64, b: f64) -> f64 {
+    0.25 * 2.0 * factors::k44(r / b) * rho * b.powi(4) / PI
+}
+
+/// Strip integration of the fins' added mass (Eq. 10), generalised to any fin roll angle: each
+/// strip of each fin adds eta_f m a a^T with a = d(v_n)/d(u v w p q r) = [0, n_y, n_z, 0, -n_z x,
+/// n_y x], which reproduces m_F22, m_F33, m_F35 = -int m x, m_F26 = -m_F35, m_F55, m_F66 of Eq. (10)
+/// for a cruciform; the roll term adds eta_f int m44 to m_F44.
+pub fn fin_matrix(
+    fins: &[FinGeometry],
+    hull: &Hull,
+    rho: f64,
+    eta_override: Option<f64>,
+) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    for fin in fins {
+        let eta = eta_override
+            .unwrap_or_else(|| factors::plate_added_mass_efficiency(fin.added_mass_plate_aspect()));
+        let n = fin.normal;
+        for (station, w) in quad::points(fin.station_start_m, fin.station_end_m, 200) {
+            let Some(b) = fin.local_semispan(station) else { continue };
+            let r = fin.s_root_m;
+            let x = hull.x_of(station);
+            let a = Vector6::new(0.0, n.y, n.z, 0.0, -n.z * x, n.y * x);
+            m += (eta * w * section_transverse_per_fin(rho, r, b)) * a * a.transpose();
+            m[(3, 3)] += eta * w * section_roll_per_fin(rho, r, b);
+        }
+    }
+    m
+}
+
+/// The 3x3 blocks of an added-mass matrix (Eq. 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Blocks {
+    pub m11: Matrix3<f64>,
+    pub m12: Matrix3<f64>,
+    pub m21: Matrix3<f64>,
+    pub m22: Matrix3<f64>,
+}
+
+impl Blocks {
+    pub fn of(m: &Matrix6<f64>) -> Blocks {
+        Blocks {
+            m11: m.fixed_view::<3, 3>(0, 0).into_owned(),
+            m12: m.fixed_view::<3, 3>(0, 3).into_owned(),
+            m21: m.fixed_view::<3, 3>(3, 0).into_owned(),
+            m22: m.fixed_view::<3, 3>(3, 3).into_owned(),
+        }
+    }
+}
+
+/// Velocity-coupling part of Eq. (6), with v the velocity relative to the air:
+/// force  -w x (M11 v + M12 w),  moment  -v x (M11 v + M12 w) - w x (M21 v + M22 w).
+/// In steady translation only -v x (M11 v) remains: the Munk moment.
+#[inline]
+pub fn coupling(b: &Blocks, air: &AirMotion) -> Wrench {
+    let (v, w) = (&air.v_air, &air.omega);
+    let p = b.m11 * v + b.m12 * w;
+    let h = b.m21 * v + b.m22 * w;
+    Wrench { force: -w.cross(&p), moment: -v.cross(&p) - w.cross(&h) }
+}
+
+/// In a steady wind the air-relative acceleration is vdot + w x v_wind (v_wind in body axes), so
+/// moving -M_A (vdot_rel, wdot) to the left of Eq. (1) leaves -M_A[:, 0..3] (w x v_wind) on the right.
+#[inline]
+pub fn steady_wind(b: &Blocks, omega: &Vector3<f64>, wind_body: &Vector3<f64>) -> Wrench {
+    let a = omega.cross(wind_body);
+    Wrench { force: -(b.m11 * a), moment: -(b.m21 * a) }
+}

@@ -1,0 +1,42 @@
+//! Normal force on the hull induced by the fins' downwash, Eqs. (21)-(22).
+//!
+//! Each fin's loading is a sheet of horseshoe vortices (docs/model.md derives the kernel): at a
+//! centreline station eps the fin induces an air velocity along its lift direction of
+//! w_d = V (C_La/C_la) alpha_F g(eps), g(eps) = int int dDeltaCp/dalpha (1 + R^2/s^2) K ds dx_F,
+//! K = 1 / (8 pi d (d - (eps - eps_F))), the paper's Eq. (22) with stations measured aft.
+//! Eq. (21) loads the hull with rho V S dw_d/deps per unit length along the same direction. All the
+//! geometry goes into two numbers per fin (integrated by parts, S = 0 at nose and tail):
+//! I_H = int S g' = -int g S' deps and I_Hx = int S x g' = -int g (S' x - S) deps,
+//! so the force is -2 q0 (C_La/C_la) alpha_F I_H n and the moment -2 q0 (C_La/C_la) alpha_F I_Hx e_s.
+
+use super::fin_normal::{FinAero, FinFlow};
+use super::Wrench;
+use crate::fin::FinGeometry;
+use crate::hull::Hull;
+use crate::quad;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DownwashGeometry {
+    pub int_h_m2: f64,
+    pub int_hx_m3: f64,
+}
+
+impl DownwashGeometry {
+    pub fn new(fin: &FinGeometry, hull: &Hull) -> Self {
+        let (mut ih, mut ihx) = (0.0, 0.0);
+        for (eps, w) in quad::points(0.0, hull.length_m, 120) {
+            let g = fin.downwash_kernel(eps);
+            let ds = hull.area_slope(eps);
+            let x = hull.x_of(eps);
+            ih -= w * g * ds;
+            ihx -= w * g * (ds * x - hull.area(eps));
+        }
+        DownwashGeometry { int_h_m2: ih, int_hx_m3: ihx }
+    }
+
+    #[inline]
+    pub fn eval(&self, fin: &FinAero, f: &FinFlow) -> Wrench {
+        let c = -2.0 * f.q0 * fin.lift_slope_ratio * f.alpha;
+        Wrench { force: (c * self.int_h_m2) * fin.geom.normal, moment: (c * self.int_hx_m3) * fin.geom.span_dir }
+    }
+}

@@ -1,0 +1,66 @@
+//! Fin normal force with hull interference, 3-D correction and stall, Eqs. (16)-(20), and the fins'
+//! share of the axial drag of Eq. (23).
+//!
+//! alpha_F = atan(v_n / u_F) (Eq. 18) from the air-relative velocity at the fin's mid-span quarter
+//! chord, with v_n the component along the fin normal n. We use atan2(v_n, |u_F|) so the fin also
+//! opposes its normal motion in reverse flow and at hover, and clamp |alpha_F| to the stall angle as
+//! the paper does. The force is F_NF n with F_NF = -q0 (C_La/C_la) alpha_F int_0: the minus sign makes
+//! the fin push against its own normal velocity through the air (docs/model.md, NOTES.md).
+//! q0 = rho (u_F^2 + v_n^2) / 2 (the spanwise component v_t does not load a section).
+
+use super::{AirMotion, Wrench};
+use crate::fin::FinGeometry;
+use nalgebra::Vector3;
+
+/// The flow a fin sees, computed once per evaluation and shared by every fin-related term.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FinFlow {
+    /// Axial and normal air-relative velocity at the reference point (m/s).
+    pub u: f64,
+    pub v_n: f64,
+    /// Section-plane speed sqrt(u^2 + v_n^2) and dynamic pressure (Pa).
+    pub speed: f64,
+    pub q0: f64,
+    /// Geometric angle of attack after the stall clamp (rad).
+    pub alpha: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct FinAero {
+    pub geom: FinGeometry,
+    /// C_L_alpha / C_l_alpha of Eq. (17).
+    pub lift_slope_ratio: f64,
+    pub stall_rad: f64,
+    /// C_DF0 times this fin's share of S_F (m^2).
+    pub axial_cd_area_m2: f64,
+}
+
+impl FinAero {
+    #[inline]
+    pub fn flow(&self, rho: f64, air: &AirMotion) -> FinFlow {
+        let vl = air.at(&self.geom.reference_point_m);
+        let u = vl.x;
+        let v_n = vl.dot(&self.geom.normal);
+        let speed2 = u * u + v_n * v_n;
+        let alpha = v_n.atan2(u.abs()).clamp(-self.stall_rad, self.stall_rad);
+        FinFlow { u, v_n, speed: speed2.sqrt(), q0: 0.5 * rho * speed2, alpha }
+    }
+
+    /// Eqs. (19)-(20): the normal force and its rolling, pitching and yawing moments.
+    #[inline]
+    pub fn normal_force(&self, f: &FinFlow) -> Wrench {
+        let c = -f.q0 * self.lift_slope_ratio * f.alpha;
+        let g = &self.geom;
+        Wrench {
+            force: (c * g.int_0) * g.normal,
+            moment: c * (g.int_x * g.span_dir - g.int_s * Vector3::x()),
+        }
+    }
+
+    /// This fin's part of Eq. (23), -rho C_DF0 S u_F |u_F| / 2, at its reference point.
+    #[inline]
+    pub fn axial_drag(&self, rho: f64, f: &FinFlow) -> Wrench {
+        let fx = super::axial_drag::axial_drag(rho, self.axial_cd_area_m2, f.u);
+        Wrench::at(Vector3::new(fx, 0.0, 0.0), &self.geom.reference_point_m)
+    }
+}

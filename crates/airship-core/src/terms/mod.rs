@@ -1,0 +1,90 @@
+//! One file per physical effect. Each term returns a body-frame force and moment about the CV
+//! (the body-frame origin) and can be evaluated and tested on its own.
+
+pub mod added_mass;
+pub mod axial_drag;
+pub mod control_surface;
+pub mod fin_downwash;
+pub mod fin_normal;
+pub mod gravity;
+pub mod hull_viscous;
+pub mod inertia;
+pub mod thrust;
+
+use nalgebra::{Vector3, Vector6};
+use serde::Serialize;
+
+/// A force (N) and a moment about the CV (N m), body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Wrench {
+    pub force: Vector3<f64>,
+    pub moment: Vector3<f64>,
+}
+
+impl Wrench {
+    pub const ZERO: Wrench = Wrench {
+        force: Vector3::new(0.0, 0.0, 0.0),
+        moment: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A force applied at a point r (body frame, m from the CV).
+    #[inline]
+    pub fn at(force: Vector3<f64>, r: &Vector3<f64>) -> Wrench {
+        Wrench { force, moment: r.cross(&force) }
+    }
+
+    #[inline]
+    pub fn to_vector(&self) -> Vector6<f64> {
+        Vector6::new(
+            self.force.x,
+            self.force.y,
+            self.force.z,
+            self.moment.x,
+            self.moment.y,
+            self.moment.z,
+        )
+    }
+
+    pub fn from_vector(v: &Vector6<f64>) -> Wrench {
+        Wrench {
+            force: Vector3::new(v[0], v[1], v[2]),
+            moment: Vector3::new(v[3], v[4], v[5]),
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.force.iter().chain(self.moment.iter()).all(|v| v.is_finite())
+    }
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    #[inline]
+    fn add(self, o: Wrench) -> Wrench {
+        Wrench { force: self.force + o.force, moment: self.moment + o.moment }
+    }
+}
+
+impl std::ops::AddAssign for Wrench {
+    #[inline]
+    fn add_assign(&mut self, o: Wrench) {
+        self.force += o.force;
+        self.moment += o.moment;
+    }
+}
+
+/// The motion every aerodynamic term sees: the CV's velocity relative to the air and the body
+/// rates, both in body axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirMotion {
+    pub v_air: Vector3<f64>,
+    pub omega: Vector3<f64>,
+}
+
+impl AirMotion {
+    /// Velocity relative to the air of the body point r (m from the CV).
+    #[inline]
+    pub fn at(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        self.v_air + self.omega.cross(r)
+    }
+}

@@ -1,0 +1,383 @@
+//! The vehicle description (what a vehicle file holds) and its validation.
+//!
+//! Field names carry units where they could be ambiguous. Body frame: origin at the hull's centre of
+//! volume (CV), x forward along the centreline, y to starboard, z down. "Stations" are distances
+//! from the nose along the centreline (the paper's eps).
+
+use crate::factors::EtaDSource;
+use crate::hull::ProfileSpec;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub hull: HullSpec,
+    #[serde(default)]
+    pub fins: Vec<FinSpec>,
+    pub mass: MassSpec,
+    #[serde(default)]
+    pub thrusters: Vec<ThrusterSpec>,
+    pub aerodynamics: AeroSpec,
+    pub environment: EnvironmentSpec,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullSpec {
+    pub length_m: f64,
+    pub max_diameter_m: f64,
+    pub profile: ProfileSpec,
+}
+
+/// Chordwise distribution of dDeltaCp/dalpha (per radian), the paper's DeltaC_p_alpha of Eq. (16).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ChordwiseSpec {
+    /// Thin-airfoil flat plate: 4 sqrt((1 - xi)/xi), xi = x/c from the leading edge; integrates to 2 pi.
+    #[default]
+    FlatPlate,
+    /// A table of dDeltaCp/dalpha (per rad) at chord fractions x_over_c (0..1, increasing),
+    /// linear between points (e.g. from a measured or CFD pressure distribution).
+    Table { x_over_c: Vec<f64>, dcp_dalpha: Vec<f64> },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinSpec {
+    pub name: String,
+    /// Roll position Phi_F (deg): the angle from the body's downward z axis to the fin's span,
+    /// positive towards starboard: 0 = lower (ventral), 90 = starboard, 180 = upper, 270 = port.
+    pub roll_angle_deg: f64,
+    pub root_chord_m: f64,
+    pub tip_chord_m: f64,
+    /// Exposed span from the root (on the hull surface) to the tip.
+    pub span_m: f64,
+    /// Station (distance from the nose) of the root chord's leading edge.
+    pub root_le_station_m: f64,
+    /// Leading-edge sweep (deg, positive = tip further aft).
+    #[serde(default)]
+    pub le_sweep_deg: f64,
+    /// Fin angle of attack at which the normal force stops growing (deg).
+    pub stall_angle_deg: f64,
+    #[serde(default)]
+    pub chordwise: ChordwiseSpec,
+    /// C_L_alpha/C_l_alpha of Eq. (17); if absent it is computed from the effective aspect ratio
+    /// (see docs/model.md).
+    #[serde(default)]
+    pub lift_slope_ratio: Option<f64>,
+    #[serde(default)]
+    pub control: Option<ControlSurfaceSpec>,
+}
+
+/// A plain flap on the fin's trailing edge, over the fin's whole span.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSurfaceSpec {
+    /// Flap chord over fin chord c_f/c (0..1).
+    pub chord_ratio: f64,
+    /// Deflection limit (deg, symmetric).
+    pub max_deflection_deg: f64,
+    /// Mixing gains from each command (rad per rad) to this flap's deflection. A positive flap
+    /// deflection moves its trailing edge so that the fin's force is along the fin normal
+    /// n = (0, cos Phi_F, -sin Phi_F): up on the starboard fin, down on the port fin, to starboard
+    /// on the lower fin, to port on the upper fin.
+    #[serde(default)]
+    pub elevator_gain: f64,
+    #[serde(default)]
+    pub rudder_gain: f64,
+    #[serde(default)]
+    pub aileron_gain: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaPoint {
+    /// About the centre of gravity.
+    Cg,
+    /// About the centre of volume (the body-frame origin).
+    Cv,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassSpec {
+    /// Total mass including the lifting gas, ballonet air, gondola, fins, everything that moves.
+    pub total_kg: f64,
+    /// CG position in the body frame (m from the CV: x forward, y starboard, z down).
+    pub cg_m: [f64; 3],
+    /// Inertia tensor components (kg m^2), products with the positive-integral convention
+    /// (I_xz = int x z dm, J = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]).
+    pub inertia_kg_m2: InertiaSpec,
+    /// The point the inertia is stated about.
+    pub inertia_about: InertiaPoint,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaSpec {
+    pub ixx: f64,
+    pub iyy: f64,
+    pub izz: f64,
+    #[serde(default)]
+    pub ixy: f64,
+    #[serde(default)]
+    pub ixz: f64,
+    #[serde(default)]
+    pub iyz: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrusterSpec {
+    pub name: String,
+    /// Position in the body frame (m from the CV).
+    pub position_m: [f64; 3],
+    pub max_thrust_n: f64,
+    /// Fraction of the `thrust` command this thruster delivers (the shares usually sum to 1).
+    pub share: f64,
+    /// Vectoring range (deg): the thrust line turns about the body y axis, 0 = along +x,
+    /// positive = tilted upwards (thrust gains a -z component).
+    #[serde(default)]
+    pub vector_min_deg: f64,
+    #[serde(default)]
+    pub vector_max_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// C_DH0 of Eq. (23), on `hull_drag_area_m2`.
+    pub hull_axial_drag_coefficient: f64,
+    /// S_H of Eq. (23); absent = volume^(2/3).
+    #[serde(default)]
+    pub hull_drag_area_m2: Option<f64>,
+    /// C_DF0 of Eq. (23), on `fin_drag_area_m2`.
+    pub fin_axial_drag_coefficient: f64,
+    /// S_F of Eq. (23); absent = total planform area of the fins.
+    #[serde(default)]
+    pub fin_drag_area_m2: Option<f64>,
+    /// C_DC of Eq. (11): crossflow drag coefficient of an infinite circular cylinder.
+    pub crossflow_drag_coefficient: f64,
+    /// eta of Eq. (11); absent = Jorgensen's curve at the hull's fineness ratio.
+    #[serde(default)]
+    pub crossflow_eta: Option<f64>,
+    /// Which published plain-flap eta_d curve (Fig. 10) to use.
+    #[serde(default)]
+    pub flap_eta_d: EtaDSource,
+    /// eta_f of Eq. (10); absent = thin-plate 3-D efficiency at the fins' aspect ratio.
+    #[serde(default)]
+    pub fin_added_mass_efficiency: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    pub air_density_kg_m3: f64,
+    pub gravity_m_s2: f64,
+    /// Steady wind, the velocity of the air in the NED frame (m/s) (blowing towards).
+    #[serde(default)]
+    pub wind_ned_m_s: [f64; 3],
+}
+
+/// A problem with a vehicle description: the dotted path of the field and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpecError {
+    pub field: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for SpecError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "field `{}`: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+fn err(field: impl Into<String>, message: impl Into<String>) -> SpecError {
+    SpecError { field: field.into(), message: message.into() }
+}
+
+fn finite(field: &str, v: f64) -> Result<f64, SpecError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(err(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, SpecError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(err(field, format!("must be greater than zero, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<f64, SpecError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(err(field, format!("must not be negative, got {v}")))
+    }
+}
+
+fn in_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, SpecError> {
+    finite(field, v)?;
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(err(field, format!("must lie in [{lo}, {hi}], got {v}")))
+    }
+}
+
+fn increasing(field: &str, xs: &[f64]) -> Result<(), SpecError> {
+    for (i, x) in xs.iter().enumerate() {
+        finite(&format!("{field}[{i}]"), *x)?;
+    }
+    if xs.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(err(field, "must be strictly increasing"));
+    }
+    Ok(())
+}
+
+impl VehicleSpec {
+    /// Check every field; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), SpecError> {
+        let h = &self.hull;
+        let l = positive("hull.length_m", h.length_m)?;
+        positive("hull.max_diameter_m", h.max_diameter_m)?;
+        if h.max_diameter_m > h.length_m {
+            return Err(err(
+                "hull.max_diameter_m",
+                "must not exceed hull.length_m (the profile is a prolate body of revolution)",
+            ));
+        }
+        if let ProfileSpec::Table { x_over_l, r_over_rmax } = &h.profile {
+            if x_over_l.len() < 3 || x_over_l.len() != r_over_rmax.len() {
+                return Err(err(
+                    "hull.profile",
+                    "x_over_l and r_over_rmax must have the same length, at least 3",
+                ));
+            }
+            increasing("hull.profile.x_over_l", x_over_l)?;
+            if x_over_l[0] != 0.0 || x_over_l[x_over_l.len() - 1] != 1.0 {
+                return Err(err("hull.profile.x_over_l", "must start at 0 (nose) and end at 1 (tail)"));
+            }
+            for (i, r) in r_over_rmax.iter().enumerate() {
+                in_range(&format!("hull.profile.r_over_rmax[{i}]"), *r, 0.0, 1.0)?;
+            }
+            let mx = r_over_rmax.iter().cloned().fold(0.0, f64::max);
+            if (mx - 1.0).abs() > 1e-3 {
+                return Err(err(
+                    "hull.profile.r_over_rmax",
+                    format!("its largest value must be 1 (the maximum radius), got {mx}"),
+                ));
+            }
+        }
+        for (i, f) in self.fins.iter().enumerate() {
+            let p = |k: &str| format!("fins[{i}].{k}");
+            finite(&p("roll_angle_deg"), f.roll_angle_deg)?;
+            positive(&p("root_chord_m"), f.root_chord_m)?;
+            non_negative(&p("tip_chord_m"), f.tip_chord_m)?;
+            positive(&p("span_m"), f.span_m)?;
+            in_range(&p("le_sweep_deg"), f.le_sweep_deg, -80.0, 80.0)?;
+            in_range(&p("stall_angle_deg"), f.stall_angle_deg, 1.0, 90.0)?;
+            let le = finite(&p("root_le_station_m"), f.root_le_station_m)?;
+            let tip_le = le + f.span_m * f.le_sweep_deg.to_radians().tan();
+            let start = le.min(tip_le);
+            let end = (le + f.root_chord_m).max(tip_le + f.tip_chord_m);
+            if start < 0.0 || end > l {
+                return Err(err(
+                    p("root_le_station_m"),
+                    format!(
+                        "the fin spans stations {start:.3}..{end:.3} m, outside the hull (0..{l} m)"
+                    ),
+                ));
+            }
+            if let Some(k) = f.lift_slope_ratio {
+                in_range(&p("lift_slope_ratio"), k, 1e-3, 1.0)?;
+            }
+            if let ChordwiseSpec::Table { x_over_c, dcp_dalpha } = &f.chordwise {
+                if x_over_c.len() < 2 || x_over_c.len() != dcp_dalpha.len() {
+                    return Err(err(
+                        p("chordwise"),
+                        "x_over_c and dcp_dalpha must have the same length, at least 2",
+                    ));
+                }
+                increasing(&p("chordwise.x_over_c"), x_over_c)?;
+                if x_over_c[0] < 0.0 || x_over_c[x_over_c.len() - 1] > 1.0 {
+                    return Err(err(p("chordwise.x_over_c"), "must lie in [0, 1]"));
+                }
+                for (j, v) in dcp_dalpha.iter().enumerate() {
+                    finite(&p(&format!("chordwise.dcp_dalpha[{j}]")), *v)?;
+                }
+            }
+            if let Some(c) = &f.control {
+                in_range(&p("control.chord_ratio"), c.chord_ratio, 0.01, 0.99)?;
+                in_range(&p("control.max_deflection_deg"), c.max_deflection_deg, 0.0, 90.0)?;
+                finite(&p("control.elevator_gain"), c.elevator_gain)?;
+                finite(&p("control.rudder_gain"), c.rudder_gain)?;
+                finite(&p("control.aileron_gain"), c.aileron_gain)?;
+            }
+        }
+        let m = &self.mass;
+        positive("mass.total_kg", m.total_kg)?;
+        for (k, v) in m.cg_m.iter().enumerate() {
+            finite(&format!("mass.cg_m[{k}]"), *v)?;
+        }
+        let j = &m.inertia_kg_m2;
+        let (a, b, c) = (
+            positive("mass.inertia_kg_m2.ixx", j.ixx)?,
+            positive("mass.inertia_kg_m2.iyy", j.iyy)?,
+            positive("mass.inertia_kg_m2.izz", j.izz)?,
+        );
+        finite("mass.inertia_kg_m2.ixy", j.ixy)?;
+        finite("mass.inertia_kg_m2.ixz", j.ixz)?;
+        finite("mass.inertia_kg_m2.iyz", j.iyz)?;
+        if a + b < c || a + c < b || b + c < a {
+            return Err(err(
+                "mass.inertia_kg_m2",
+                "principal moments violate the triangle inequality (no real body has them)",
+            ));
+        }
+        for (i, t) in self.thrusters.iter().enumerate() {
+            let p = |k: &str| format!("thrusters[{i}].{k}");
+            for (k, v) in t.position_m.iter().enumerate() {
+                finite(&p(&format!("position_m[{k}]")), *v)?;
+            }
+            positive(&p("max_thrust_n"), t.max_thrust_n)?;
+            in_range(&p("share"), t.share, 0.0, 1.0)?;
+            in_range(&p("vector_min_deg"), t.vector_min_deg, -180.0, 180.0)?;
+            in_range(&p("vector_max_deg"), t.vector_max_deg, t.vector_min_deg, 180.0)?;
+        }
+        let ae = &self.aerodynamics;
+        non_negative("aerodynamics.hull_axial_drag_coefficient", ae.hull_axial_drag_coefficient)?;
+        if let Some(s) = ae.hull_drag_area_m2 {
+            positive("aerodynamics.hull_drag_area_m2", s)?;
+        }
+        non_negative("aerodynamics.fin_axial_drag_coefficient", ae.fin_axial_drag_coefficient)?;
+        if let Some(s) = ae.fin_drag_area_m2 {
+            positive("aerodynamics.fin_drag_area_m2", s)?;
+        }
+        non_negative("aerodynamics.crossflow_drag_coefficient", ae.crossflow_drag_coefficient)?;
+        if let Some(e) = ae.crossflow_eta {
+            in_range("aerodynamics.crossflow_eta", e, 0.0, 1.0)?;
+        }
+        if let Some(e) = ae.fin_added_mass_efficiency {
+            in_range("aerodynamics.fin_added_mass_efficiency", e, 0.0, 1.0)?;
+        }
+        let env = &self.environment;
+        non_negative("environment.air_density_kg_m3", env.air_density_kg_m3)?;
+        non_negative("environment.gravity_m_s2", env.gravity_m_s2)?;
+        for (k, v) in env.wind_ned_m_s.iter().enumerate() {
+            finite(&format!("environment.wind_ned_m_s[{k}]"), *v)?;
+        }
+        Ok(())
+    }
+}
