@@ -1,0 +1,458 @@
+//! Each force term on its own, against a closed form or a physical property.
+mod common;
+
+use airship_core::factors;
+use airship_core::fin::{downwash_element, FinGeometry};
+use airship_core::terms::added_mass::{self, Blocks};
+use airship_core::terms::AirMotion;
+use airship_core::vehicle::{ChordwiseSpec, FinSpec};
+use airship_core::{Inputs, Model, State};
+use nalgebra::{Matrix6, UnitQuaternion, Vector3};
+use std::f64::consts::PI;
+
+fn csv_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect()
+}
+
+fn air(v: [f64; 3], w: [f64; 3]) -> AirMotion {
+    AirMotion { v_air: Vector3::from(v), omega: Vector3::from(w) }
+}
+
+// ---------------------------------------------------------------- Lamb, Eq. (8)
+
+#[test]
+fn lamb_factors_match_the_closed_form_table() {
+    // Reference: data/lamb_check_values.csv (Lamb's closed form, 5 decimals; Lamb's printed k1 at
+    // L/D 2..5 agrees). Tolerance 1e-5: the table is rounded to 5 decimals.
+    for r in csv_rows(include_str!("../data/lamb_check_values.csv")) {
+        let k = factors::lamb(r[0]);
+        assert!((k.k1 - r[1]).abs() < 1e-5, "k1 at {}: {} vs {}", r[0], k.k1, r[1]);
+        assert!((k.k2 - r[2]).abs() < 1e-5, "k2 at {}: {} vs {}", r[0], k.k2, r[2]);
+        assert!((k.k_prime - r[3]).abs() < 1e-5, "k' at {}: {} vs {}", r[0], k.k_prime, r[3]);
+    }
+}
+
+#[test]
+fn ellipsoid_hull_added_mass_is_k_times_displaced_air() {
+    // Eq. (8) with m' = rho V and I' = rho V (a^2 + b^2)/5 (solid ellipsoid, closed form).
+    let m = common::ellipsoid();
+    let (a, b) = (10.0_f64, 2.5_f64);
+    let v = 4.0 / 3.0 * PI * a * b * b;
+    let rho = 1.225;
+    let k = factors::lamb(4.0);
+    let i_air = rho * v * (a * a + b * b) / 5.0;
+    let d = m.added_mass_hull.diagonal();
+    let want = [k.k1 * rho * v, k.k2 * rho * v, k.k2 * rho * v, 0.0, k.k_prime * i_air, k.k_prime * i_air];
+    for i in 0..6 {
+        assert!((d[i] - want[i]).abs() <= 1e-9 * want[i].abs().max(1.0), "m{}{}: {} vs {}", i + 1, i + 1, d[i], want[i]);
+    }
+    // No fins, so the total is the hull's, and it has no off-diagonal terms.
+    assert_eq!(m.added_mass, m.added_mass_hull);
+    assert!((m.added_mass - Matrix6::from_diagonal(&d)).norm() == 0.0);
+}
+
+#[test]
+fn lotte_hull_added_mass_within_5_percent_of_table_1() {
+    // Paper Table 1, the paper's own prediction for the bare hull: m11 = 11 kg, m22 = 114 kg.
+    let m = common::lotte();
+    let m11 = m.added_mass_hull[(0, 0)];
+    let m22 = m.added_mass_hull[(1, 1)];
+    assert!((m11 - 11.0).abs() / 11.0 < 0.05, "m11 = {m11}");
+    assert!((m22 - 114.0).abs() / 114.0 < 0.05, "m22 = {m22}");
+}
+
+// ---------------------------------------------------------------- Fins' added mass, Eqs. (9)-(10)
+
+fn rect_fin(name: &str, roll: f64, le: f64, chord: f64, span: f64) -> FinSpec {
+    FinSpec {
+        name: name.into(),
+        roll_angle_deg: roll,
+        root_chord_m: chord,
+        tip_chord_m: chord,
+        span_m: span,
+        root_le_station_m: le,
+        le_sweep_deg: 0.0,
+        stall_angle_deg: 20.0,
+        chordwise: ChordwiseSpec::FlatPlate,
+        lift_slope_ratio: None,
+        control: None,
+    }
+}
+
+/// The ellipsoid vehicle with four rectangular unswept fins at the given roll angles.
+fn finned_ellipsoid(rolls: [f64; 4], eta: Option<f64>) -> Model {
+    let mut s = common::ellipsoid_spec();
+    s.fins = rolls.iter().map(|&r| rect_fin("f", r, 15.0, 3.0, 2.0)).collect();
+    s.aerodynamics.fin_added_mass_efficiency = eta;
+    Model::new(&s).unwrap()
+}
+
+#[test]
+fn cruciform_fin_added_mass_matches_eq9_strip_integral() {
+    // Rectangular fins, chord c = 3 m over stations 15..18 m, root radius R, tip b = R + 2: Eq. (9)
+    // is constant along the chord, so Eq. (10) is closed form: m22 = eta rho pi (b - R^2/b)^2 c,
+    // m35 = -m22 xbar, m55 = eta rho pi (b - R^2/b)^2 int x^2 dx, m44 = eta 2 k44 rho b^4 / pi c.
+    let m = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], Some(1.0));
+    let rho = 1.225;
+    let r = m.fins[0].aero.geom.s_root_m;
+    let b = r + 2.0;
+    let sec = rho * PI * (b - r * r / b).powi(2);
+    let (x1, x2) = (m.hull.x_of(18.0), m.hull.x_of(15.0));
+    let int_x = 0.5 * (x2 * x2 - x1 * x1);
+    let int_x2 = (x2.powi(3) - x1.powi(3)) / 3.0;
+    let f = &m.added_mass_fins;
+    let tol = 1e-9;
+    assert!((f[(1, 1)] - sec * 3.0).abs() / (sec * 3.0) < tol);
+    assert!((f[(2, 2)] - sec * 3.0).abs() / (sec * 3.0) < tol);
+    assert!((f[(2, 4)] + sec * int_x).abs() / (sec * int_x).abs() < tol, "m35");
+    assert!((f[(4, 4)] - sec * int_x2).abs() / (sec * int_x2) < tol);
+    assert!((f[(5, 5)] - sec * int_x2).abs() / (sec * int_x2) < tol);
+    let m44 = 2.0 * factors::k44(r / b) * rho * b.powi(4) / PI * 3.0;
+    assert!((f[(3, 3)] - m44).abs() / m44 < tol);
+    // m_F26 = -m_F35 (Eq. 10).
+    assert!((f[(1, 5)] + f[(2, 4)]).abs() < 1e-9 * f[(2, 4)].abs());
+    assert_eq!(f[(0, 0)], 0.0);
+}
+
+#[test]
+fn x_tail_has_the_same_transverse_added_mass_as_plus_tail() {
+    // Property: a cruciform section is isotropic in the y-z plane, so rotating it by 45 deg must not
+    // change m22, m33, m55, m66.
+    let p = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
+    let x = finned_ellipsoid([45.0, 135.0, 225.0, 315.0], None);
+    for i in [1, 2, 4, 5] {
+        let (a, b) = (p.added_mass_fins[(i, i)], x.added_mass_fins[(i, i)]);
+        assert!((a - b).abs() < 1e-9 * a, "m{}{}: {a} vs {b}", i + 1, i + 1);
+    }
+    assert!(x.added_mass_fins[(1, 2)].abs() < 1e-9 * x.added_mass_fins[(1, 1)]);
+}
+
+#[test]
+fn added_mass_matrices_are_symmetric_positive_definite() {
+    for m in [common::skyship(), common::lotte(), common::ellipsoid()] {
+        let a = m.added_mass;
+        assert!((a - a.transpose()).norm() < 1e-9 * a.norm(), "{} not symmetric", m.spec.name);
+        // m44 of a bare hull is 0 (Eq. 8): check M + M_A (what the EOM inverts) is PD, and M_A is PSD.
+        let ev = a.symmetric_eigen().eigenvalues;
+        assert!(ev.min() >= -1e-9 * a.norm(), "{}: {ev}", m.spec.name);
+        let t = (m.mass_matrix + a).symmetric_eigen().eigenvalues;
+        assert!(t.min() > 0.0);
+    }
+    // With fins, M_A itself is positive definite except for the axial-roll directions being covered.
+    let s = common::skyship().added_mass;
+    assert!(s.symmetric_eigen().eigenvalues.min() > 0.0);
+}
+
+#[test]
+fn fin_added_mass_uses_the_plate_efficiency() {
+    // eta_f from the plate table at the fin pair's aspect ratio (tip-to-tip span / chord).
+    let with = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
+    let unit = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], Some(1.0));
+    let g = &with.fins[0].aero.geom;
+    let eta = factors::plate_added_mass_efficiency(2.0 * g.s_tip_m / 3.0);
+    let ratio = with.added_mass_fins[(1, 1)] / unit.added_mass_fins[(1, 1)];
+    assert!((ratio - eta).abs() < 1e-12 && eta < 1.0 && eta > 0.5);
+}
+
+// ---------------------------------------------------------------- Munk moment, Eq. (6)
+
+#[test]
+fn munk_moment_sign_magnitude_and_axial_limit() {
+    let m = common::skyship();
+    let b = Blocks::of(&m.added_mass);
+    let (m11, m33, m22) = (m.added_mass[(0, 0)], m.added_mass[(2, 2)], m.added_mass[(1, 1)]);
+    let (u, w, v) = (20.0, 1.5, -1.0);
+    // Pitch plane: M_y = (m33 - m11) u w, nose-up for w > 0 (destabilising).
+    let t = added_mass::coupling(&b, &air([u, 0.0, w], [0.0; 3]));
+    assert!(t.moment.y > 0.0);
+    assert!((t.moment.y - (m33 - m11) * u * w).abs() < 1e-9 * t.moment.y.abs());
+    // Yaw plane: N = -(m22 - m11) u v: for v < 0 (sideslip from port) the nose turns further away.
+    let t = added_mass::coupling(&b, &air([u, v, 0.0], [0.0; 3]));
+    assert!((t.moment.z + (m22 - m11) * u * v).abs() < 1e-9 * t.moment.z.abs());
+    assert!(t.moment.z * v < 0.0, "destabilising in yaw");
+    // Steady translation: no force. Pure axial flow: no moment either.
+    assert!(t.force.norm() < 1e-9);
+    let t = added_mass::coupling(&b, &air([u, 0.0, 0.0], [0.0; 3]));
+    assert!(t.moment.norm() < 1e-9 && t.force.norm() < 1e-9);
+}
+
+#[test]
+fn added_mass_coupling_does_no_work() {
+    // Kirchhoff: the coupling terms of Eq. (6) conserve the fluid's kinetic energy, so their power
+    // F.v + M.w is zero for any motion.
+    let m = common::skyship();
+    let b = Blocks::of(&m.added_mass);
+    let a = air([12.0, -2.0, 3.0], [0.05, -0.1, 0.2]);
+    let t = added_mass::coupling(&b, &a);
+    let p = t.force.dot(&a.v_air) + t.moment.dot(&a.omega);
+    assert!(p.abs() < 1e-9 * (t.force.norm() * 12.0 + t.moment.norm()), "power {p}");
+}
+
+// ---------------------------------------------------------------- Viscous crossflow, Eqs. (11)-(15)
+
+#[test]
+fn crossflow_grows_like_sin_squared_at_large_angle() {
+    let m = common::skyship();
+    let v = 10.0;
+    let at = |g: f64| m.crossflow.parts(1.225, &air([v * g.cos(), 0.0, v * g.sin()], [0.0; 3]));
+    let (_, ref90) = at(PI / 2.0);
+    for deg in [30.0_f64, 50.0, 70.0, 85.0] {
+        let g = deg.to_radians();
+        let (pot, visc) = at(g);
+        // The viscous part is exactly q0 eta C_DC sin^2(gamma) int 2R.
+        assert!((visc.force.z / ref90.force.z - g.sin().powi(2)).abs() < 1e-12);
+        // The potential-removal part goes like sin(2 gamma) and vanishes at 90 deg.
+        let (p90, _) = at(PI / 2.0);
+        assert!(p90.force.norm() < 1e-9 * ref90.force.norm());
+        let (p45, _) = at(PI / 4.0);
+        assert!((pot.force.z / p45.force.z - (2.0 * g).sin()).abs() < 1e-9);
+    }
+    // Both parts oppose the crossflow (w > 0 gives -z force) and the aft load pitches nose-down.
+    let (pot, visc) = at(0.3);
+    assert!(visc.force.z < 0.0 && pot.force.z < 0.0 && visc.moment.y < 0.0);
+}
+
+#[test]
+fn crossflow_is_finite_and_continuous_at_zero_crossflow_and_zero_speed() {
+    let m = common::skyship();
+    let zero = m.crossflow.eval(1.225, &air([0.0; 3], [0.0; 3]));
+    assert!(zero.is_finite() && zero.force.norm() == 0.0);
+    let axial = m.crossflow.eval(1.225, &air([25.0, 0.0, 0.0], [0.0; 3]));
+    assert!(axial.is_finite() && axial.force.norm() == 0.0);
+    // Approaching zero crossflow the force goes to zero (no 0/0 jump).
+    let tiny = m.crossflow.eval(1.225, &air([25.0, 1e-9, 1e-9], [0.0; 3]));
+    assert!(tiny.force.norm() < 1e-3);
+    // Hover, pure heave: only the viscous part, finite.
+    let heave = m.crossflow.eval(1.225, &air([0.0, 0.0, 2.0], [0.0; 3]));
+    assert!(heave.is_finite() && heave.force.z < 0.0);
+}
+
+#[test]
+fn crossflow_eps0_rule() {
+    // eps0 = 0.378 L + 0.527 eps1 (Eq. 11); ellipsoid: dS/deps is most negative at the tail, eps1 = L.
+    let m = common::ellipsoid();
+    assert!((m.crossflow.eps0_m - 0.905 * 20.0).abs() < 1e-9);
+    assert!((m.crossflow.eta - factors::crossflow_eta(4.0)).abs() < 1e-15);
+}
+
+// ---------------------------------------------------------------- Fin normal force, Eqs. (16)-(20)
+
+#[test]
+fn rectangular_fin_planform_integral_has_closed_form() {
+    // Flat plate (C_l_alpha = 2 pi), rectangular fin of chord c from s = R to b:
+    // int int dCp/dalpha (1 + R^2/s^2) = 2 pi c (b - R^2/b).
+    let h = common::ellipsoid();
+    let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), &h.hull);
+    let (r, b) = (g.s_root_m, g.s_tip_m);
+    let want = 2.0 * PI * 3.0 * (b - r * r / b);
+    assert!((g.int_0 - want).abs() / want < 1e-9, "{} vs {want}", g.int_0);
+    assert!((g.section_lift_slope - 2.0 * PI).abs() < 1e-12);
+    // The flat plate's centre of pressure is at the quarter chord: int x / int 0 = x(c/4).
+    let xqc = h.hull.x_of(15.0 + 0.75);
+    assert!((g.int_x / g.int_0 - xqc).abs() < 1e-9);
+}
+
+fn fins_only(m: &Model, a: AirMotion) -> airship_core::Wrench {
+    m.fins.iter().fold(airship_core::Wrench::ZERO, |acc, f| acc + f.aero.normal_force(&f.aero.flow(1.225, &a)))
+}
+
+#[test]
+fn fins_alone_are_statically_stable_and_damp_rates() {
+    let m = common::skyship();
+    let u = 20.0;
+    // Pitch: nose-up incidence (w > 0) gives a nose-down moment and an upward (-z) force.
+    let t = fins_only(&m, air([u, 0.0, 1.0], [0.0; 3]));
+    assert!(t.moment.y < 0.0 && t.force.z < 0.0);
+    // Yaw: sideslip v > 0 gives a positive yawing moment (nose turns into the relative wind).
+    let t = fins_only(&m, air([u, 1.0, 0.0], [0.0; 3]));
+    assert!(t.moment.z > 0.0 && t.force.y < 0.0);
+    // Damping: q, r and p each give a moment opposing them.
+    assert!(fins_only(&m, air([u, 0.0, 0.0], [0.0, 0.05, 0.0])).moment.y < 0.0);
+    assert!(fins_only(&m, air([u, 0.0, 0.0], [0.0, 0.0, 0.05])).moment.z < 0.0);
+    assert!(fins_only(&m, air([u, 0.0, 0.0], [0.05, 0.0, 0.0])).moment.x < 0.0);
+    // Also in reverse flow and at hover the fins oppose their normal motion.
+    assert!(fins_only(&m, air([-5.0, 0.0, 1.0], [0.0; 3])).force.z < 0.0);
+    assert!(fins_only(&m, air([0.0, 0.0, 1.0], [0.0; 3])).force.z < 0.0);
+}
+
+#[test]
+fn fin_force_saturates_at_stall() {
+    let m = common::skyship();
+    let f = &m.fins[1]; // starboard
+    let at = |deg: f64| {
+        let a = deg.to_radians();
+        f.aero.normal_force(&f.aero.flow(1.225, &air([10.0 * a.cos(), 0.0, 10.0 * a.sin()], [0.0; 3])))
+    };
+    let stall = 25.0_f64;
+    // Below stall: linear in alpha_F at fixed q0 (alpha = atan(v_n/u) equals the incidence here).
+    let (f5, f10) = (at(5.0).force.z, at(10.0).force.z);
+    assert!((f10 / f5 - 2.0).abs() < 1e-9);
+    // Above stall: alpha is clamped, q0 is the same, so the force is that at the stall angle.
+    assert!((at(40.0).force.z - at(stall).force.z).abs() < 1e-9 * at(stall).force.z.abs());
+}
+
+// ---------------------------------------------------------------- Fin downwash, Eqs. (21)-(22)
+
+/// Velocity induced at p by a straight vortex segment a->b of unit strength (Biot-Savart).
+fn segment(p: Vector3<f64>, a: Vector3<f64>, b: Vector3<f64>) -> Vector3<f64> {
+    let (r1, r2) = (p - a, p - b);
+    let c = r1.cross(&r2);
+    let r0 = b - a;
+    if c.norm_squared() < 1e-30 {
+        return Vector3::zeros(); // p on the segment's line: no induced velocity
+    }
+    c / (4.0 * PI * c.norm_squared()) * r0.dot(&(r1 / r1.norm() - r2 / r2.norm()))
+}
+
+#[test]
+fn eq22_kernel_is_the_biot_savart_field_of_a_horseshoe_element() {
+    // Independent check of the derivation in docs/model.md: a horseshoe of strength G whose bound leg
+    // spans s..s+ds at x_F (running inboard, so Kutta-Joukowski gives lift along -n for air flowing
+    // aft) with legs trailing aft to (practically) infinity induces at the centreline point x the
+    // velocity G ds 2 K along -n, K = downwash_element(x_F - x, s) = (1 + D/d)/(8 pi s^2).
+    // Starboard fin (Phi = 90 deg): e_s = +y, n = (0, 0, -1), so the lift direction -n is +z.
+    let (s, ds) = (3.0, 1e-3);
+    let far = 1e7;
+    for (xf, xp) in [(-10.0, -4.0), (-10.0, -10.0), (-10.0, -16.0), (-10.0, -40.0)] {
+        let p = Vector3::new(xp, 0.0, 0.0);
+        let a = Vector3::new(xf, s + ds, 0.0);
+        let b = Vector3::new(xf, s, 0.0);
+        let v = segment(p, Vector3::new(xf - far, s + ds, 0.0), a)
+            + segment(p, a, b)
+            + segment(p, b, Vector3::new(xf - far, s, 0.0));
+        let k = 2.0 * downwash_element(xf - xp, s + 0.5 * ds) * ds;
+        // Lift direction -n = +z for this fin.
+        assert!(v.x.abs() < 1e-6 * k && v.y.abs() < 1e-6 * k);
+        assert!((v.z - k).abs() < 1e-4 * k, "x_F - x = {}: {} vs {}", xf - xp, v.z, k);
+    }
+}
+
+#[test]
+fn fin_downwash_adds_to_the_fin_normal_force() {
+    // The fins' carry-over onto the hull acts in the same sense as the fins' own force (the Akron
+    // observation that motivates Eq. 21), and vanishes with the fin incidence.
+    let m = common::skyship();
+    let a = air([20.0, 0.0, 1.0], [0.0; 3]);
+    let (mut fin, mut hull) = (0.0, 0.0);
+    for f in &m.fins {
+        let flow = f.aero.flow(1.225, &a);
+        fin += f.aero.normal_force(&flow).force.z;
+        hull += f.downwash.eval(&f.aero, &flow).force.z;
+    }
+    assert!(fin < 0.0 && hull < 0.0 && hull.abs() < fin.abs());
+    let a0 = air([20.0, 0.0, 0.0], [0.0; 3]);
+    for f in &m.fins {
+        assert_eq!(f.downwash.eval(&f.aero, &f.aero.flow(1.225, &a0)).force.norm(), 0.0);
+    }
+}
+
+// ---------------------------------------------------------------- Control surfaces, Eqs. (24)-(27)
+
+#[test]
+fn flap_tau_and_moment_ratio_match_thin_airfoil_theory() {
+    // Eq. (25) at c_f/c = 0.163 gives tau = 0.5 (to 1e-3: the ratio is quoted to 3 digits).
+    assert!((factors::flap_tau(0.163) - 0.5).abs() < 1e-3);
+    // Thin-airfoil theory for a flap hinged at theta_f: dCl = 2 (pi - th + sin th) delta,
+    // dCm(1/4) = -(2 sin th - sin 2 th) delta / 4 (Glauert). Their ratio is Eq. (27).
+    for cf in [0.1, 0.2, 0.3, 0.4, 0.6] {
+        let th = (2.0_f64 * cf - 1.0).acos();
+        let dcl = 2.0 * (PI - th + th.sin());
+        let dcm = -(2.0 * th.sin() - (2.0 * th).sin()) / 4.0;
+        assert!((factors::flap_dcm_dcl(cf) - dcm / dcl).abs() < 1e-12);
+        assert!(factors::flap_dcm_dcl(cf) < 0.0, "a flap's lift acts aft of the quarter chord");
+        // tau is dCl/ddelta over 2 pi.
+        assert!((factors::flap_tau(cf) - dcl / (2.0 * PI)).abs() < 1e-12);
+    }
+    // Whole-chord "flap" is a rotated plate: tau = 1, lift at the quarter chord.
+    assert!((factors::flap_tau(0.99999) - 1.0).abs() < 1e-3 && factors::flap_dcm_dcl(0.99999).abs() < 1e-3);
+}
+
+#[test]
+fn positive_elevator_pitches_nose_down_and_positive_rudder_yaws_nose_left() {
+    let m = common::skyship();
+    let s = State { velocity_m_s: Vector3::new(12.86, 0.0, 0.0), ..State::rest() };
+    let base = m.terms(&s, &Inputs::default()).control_surfaces;
+    assert_eq!(base.force.norm(), 0.0);
+    let e = m.terms(&s, &Inputs { elevator_rad: 0.1, ..Default::default() }).control_surfaces;
+    assert!(e.moment.y < 0.0 && e.force.z < 0.0, "tail pushed up, nose down");
+    assert!(e.force.x < 0.0, "flap drag");
+    let r = m.terms(&s, &Inputs { rudder_rad: 0.1, ..Default::default() }).control_surfaces;
+    assert!(r.moment.z < 0.0 && r.force.y > 0.0, "trailing edge left pushes the tail right");
+    assert!(r.moment.y.abs() < 1e-9 * r.moment.z.abs());
+}
+
+#[test]
+fn flap_lift_is_eq24() {
+    // Delta C_L = C_L_alpha tau eta_d k3D delta on the fin area at the fin's q0 (one fin, 5 deg).
+    let m = common::skyship();
+    let f = &m.fins[1];
+    let flap = f.flap.as_ref().unwrap();
+    let flow = f.aero.flow(1.225, &air([10.0, 0.0, 0.0], [0.0; 3]));
+    let d = 5.0_f64.to_radians();
+    let w = flap.eval(1.225, &flow, d);
+    let cla = f.aero.lift_slope_ratio * 2.0 * PI;
+    let tau = factors::flap_tau(0.4);
+    let want = 0.5 * 1.225 * 100.0 * f.aero.geom.area_m2 * cla * tau * flap.eta_d.at(d) * flap.k3d * d;
+    assert!((w.force.dot(&f.aero.geom.normal) - want).abs() < 1e-9 * want);
+    assert!((flap.eta_d.at(d) - 1.0).abs() < 0.01, "Roskam eta_d is 1 below 10 deg");
+    // Deflection limit.
+    assert!((flap.deflection(&airship_core::terms::control_surface::SurfaceCommands { elevator: 1.0, ..Default::default() }) - 30f64.to_radians()).abs() < 1e-12);
+}
+
+// ---------------------------------------------------------------- Whole model properties
+
+fn neutral_skyship() -> Model {
+    let mut s = common::skyship_spec();
+    let v = Model::new(&s).unwrap().hull.volume_m3;
+    s.mass.total_kg = s.environment.air_density_kg_m3 * v;
+    Model::new(&s).unwrap()
+}
+
+#[test]
+fn neutrally_buoyant_ship_at_rest_in_still_air_has_zero_derivative() {
+    let m = neutral_skyship();
+    let d = m.derivative(&State::rest(), &Inputs::default());
+    assert!(d.velocity.norm() < 1e-12 && d.omega.norm() < 1e-12, "{:?}", d);
+    assert!(d.position.norm() == 0.0 && d.attitude.norm() == 0.0);
+}
+
+#[test]
+fn moving_with_a_steady_wind_feels_no_aerodynamics() {
+    // Air-relative velocity zero: every aerodynamic term vanishes, only statics remain.
+    let mut s = common::skyship_spec();
+    s.environment.wind_ned_m_s = [5.0, -3.0, 0.0];
+    let m = Model::new(&s).unwrap();
+    let att = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7);
+    let st = State {
+        velocity_m_s: att.inverse_transform_vector(&Vector3::new(5.0, -3.0, 0.0)),
+        attitude: att,
+        ..State::rest()
+    };
+    let t = m.terms(&st, &Inputs::default());
+    for w in [t.hull_viscous, t.fin_normal, t.fin_downwash_on_hull, t.axial_drag_hull, t.axial_drag_fins, t.added_mass_coupling] {
+        assert!(w.force.norm() < 1e-9 && w.moment.norm() < 1e-9);
+    }
+}
+
+#[test]
+fn symmetric_vehicle_in_symmetric_flight_has_no_lateral_force() {
+    let m = common::skyship();
+    let s = State { velocity_m_s: Vector3::new(20.0, 0.0, 1.2), omega_rad_s: Vector3::new(0.0, 0.02, 0.0), ..State::rest() };
+    let t = m.terms(&s, &Inputs { elevator_rad: 0.1, thrust_n: 3000.0, ..Default::default() }).total();
+    assert!(t.force.y.abs() < 1e-9 && t.moment.x.abs() < 1e-9 && t.moment.z.abs() < 1e-6, "{t:?}");
+}
+
+#[test]
+fn every_term_is_finite_at_hover_and_in_reverse_flight() {
+    let m = common::skyship();
+    for v in [[0.0, 0.0, 0.0], [-10.0, 0.0, 0.0], [0.0, 3.0, -2.0], [-5.0, 1.0, 4.0], [1e-12, 0.0, 0.0]] {
+        let s = State { velocity_m_s: Vector3::from(v), omega_rad_s: Vector3::new(0.01, -0.02, 0.03), ..State::rest() };
+        for (name, w) in m.terms(&s, &Inputs { elevator_rad: 0.2, rudder_rad: -0.3, thrust_n: 2000.0, ..Default::default() }).named() {
+            assert!(w.is_finite(), "{name} at {v:?}");
+        }
+    }
+}
