@@ -1,0 +1,230 @@
+//! `vehicle`, `added-mass`, `forces`, `aero`: the model's static outputs.
+
+use crate::input::InputError;
+use crate::output::{emit, matrix_json, matrix_text};
+use airship_core::{Inputs, Model, State, VehicleSpec, Wrench};
+use nalgebra::Vector3;
+use serde_json::{json, Value};
+
+pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), InputError> {
+    let fins: Vec<Value> = m
+        .fins
+        .iter()
+        .map(|f| {
+            let g = &f.aero.geom;
+            json!({
+                "name": g.name,
+                "area_m2": g.area_m2,
+                "roll_angle_deg": g.roll_angle_rad.to_degrees(),
+                "root_radius_m": g.s_root_m,
+                "tip_radius_m": g.s_tip_m,
+                "station_start_m": g.station_start_m,
+                "station_end_m": g.station_end_m,
+                "effective_aspect_ratio": g.effective_aspect_ratio,
+                "lift_slope_ratio": f.aero.lift_slope_ratio,
+                "section_lift_slope_per_rad": g.section_lift_slope,
+                "stall_angle_deg": f.aero.stall_rad.to_degrees(),
+                "reference_point_m": g.reference_point_m.as_slice(),
+                "flap": f.flap.as_ref().map(|fl| json!({
+                    "tau": fl.tau, "k3d": fl.k3d, "cl_delta_per_rad": fl.cl_delta,
+                    "max_deflection_deg": fl.max_deflection_rad.to_degrees(),
+                    "center_of_pressure_m": fl.center_of_pressure_m.as_slice(),
+                })),
+            })
+        })
+        .collect();
+    let thrusters: Vec<Value> = m
+        .thrusters
+        .iter()
+        .map(|t| json!({"name": t.name, "position_m": t.position_m.as_slice(), "max_thrust_n": t.max_thrust_n,
+            "share": t.share, "vector_min_deg": t.vector_min_rad.to_degrees(), "vector_max_deg": t.vector_max_rad.to_degrees()}))
+        .collect();
+    let j = m.inertia_cv;
+    let v = json!({
+        "name": spec.name,
+        "description": spec.description,
+        "hull": {
+            "length_m": m.hull.length_m,
+            "max_diameter_m": m.hull.max_diameter_m,
+            "fineness_ratio": m.hull.fineness(),
+            "volume_m3": m.hull.volume_m3,
+            "cv_from_nose_m": m.hull.cv_from_nose_m,
+            "eps1_m": m.hull.eps1_m,
+            "eps0_m": m.crossflow.eps0_m,
+            "lamb_k1": m.lamb.k1, "lamb_k2": m.lamb.k2, "lamb_k_prime": m.lamb.k_prime,
+        },
+        "mass": {
+            "total_kg": m.mass_kg,
+            "cg_m": m.cg_m.as_slice(),
+            "inertia_about_cv_kg_m2": (0..3).map(|r| (0..3).map(|c| j[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            "displaced_air_kg": m.displaced_air_kg(),
+            "static_heaviness_kg": m.mass_kg - m.displaced_air_kg(),
+        },
+        "aerodynamics": {
+            "hull_axial_cd_area_m2": m.hull_axial_cd_area_m2,
+            "crossflow_eta": m.crossflow.eta,
+            "crossflow_drag_coefficient": m.crossflow.cdc,
+            "reference_area_m2": m.reference_area_m2(),
+            "reference_length_m": m.reference_length_m(),
+        },
+        "environment": {
+            "air_density_kg_m3": m.rho,
+            "gravity_m_s2": m.g,
+            "wind_ned_m_s": m.wind_ned.as_slice(),
+        },
+        "fins": fins,
+        "thrusters": thrusters,
+    });
+    emit(as_json, &v, || {
+        let mut s = format!("{} — {}\n", spec.name, spec.description);
+        s += &format!(
+            "hull     length {:.3} m, max diameter {:.3} m, L/D {:.3}\n         volume {:.2} m^3, CV {:.3} m from the nose, eps1 {:.2} m, eps0 {:.2} m\n",
+            m.hull.length_m, m.hull.max_diameter_m, m.hull.fineness(), m.hull.volume_m3, m.hull.cv_from_nose_m, m.hull.eps1_m, m.crossflow.eps0_m
+        );
+        s += &format!(
+            "         Lamb k1 {:.4}, k2 {:.4}, k' {:.4}; crossflow eta {:.4}\n",
+            m.lamb.k1, m.lamb.k2, m.lamb.k_prime, m.crossflow.eta
+        );
+        s += &format!(
+            "mass     {:.1} kg (displaced air {:.1} kg, heaviness {:+.1} kg), CG {:?} m\n",
+            m.mass_kg, m.displaced_air_kg(), m.mass_kg - m.displaced_air_kg(), m.cg_m.as_slice()
+        );
+        s += &format!("         inertia about the CV (kg m^2):\n{}", matrix_text(&j, "           "));
+        for f in &m.fins {
+            let g = &f.aero.geom;
+            s += &format!(
+                "fin      {:10} roll {:6.1} deg, area {:.3} m^2, AR_eff {:.3}, CLa/Cla {:.4}{}\n",
+                g.name, g.roll_angle_rad.to_degrees(), g.area_m2, g.effective_aspect_ratio, f.aero.lift_slope_ratio,
+                f.flap.as_ref().map(|fl| format!(", flap tau {:.3} k3D {:.3}", fl.tau, fl.k3d)).unwrap_or_default()
+            );
+        }
+        for t in &m.thrusters {
+            s += &format!("thruster {:10} at {:?} m, max {:.0} N, share {}\n", t.name, t.position_m.as_slice(), t.max_thrust_n, t.share);
+        }
+        s += &format!("air      density {} kg/m^3, g {} m/s^2, wind {:?} m/s (NED)\n", m.rho, m.g, m.wind_ned.as_slice());
+        s
+    });
+    Ok(())
+}
+
+pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
+    let v = json!({
+        "order": ["u", "v", "w", "p", "q", "r"],
+        "units": "kg, kg m, kg m^2; about the CV, body axes",
+        "hull": matrix_json(&m.added_mass_hull),
+        "fins": matrix_json(&m.added_mass_fins),
+        "total": matrix_json(&m.added_mass),
+    });
+    emit(as_json, &v, || {
+        format!(
+            "Added mass (order u v w p q r; kg, kg m, kg m^2; about the CV)\nhull (Eq. 8):\n{}fins (Eq. 10):\n{}total (Eq. 7):\n{}",
+            matrix_text(&m.added_mass_hull, "  "),
+            matrix_text(&m.added_mass_fins, "  "),
+            matrix_text(&m.added_mass, "  ")
+        )
+    });
+    Ok(())
+}
+
+fn wrench_json(w: &Wrench) -> Value {
+    json!({"force_n": w.force.as_slice(), "moment_n_m": w.moment.as_slice()})
+}
+
+/// Air-relative body velocity for speed, alpha, beta (rad).
+pub fn velocity(speed: f64, alpha: f64, beta: f64) -> Vector3<f64> {
+    Vector3::new(speed * alpha.cos() * beta.cos(), speed * beta.sin(), speed * alpha.sin() * beta.cos())
+}
+
+pub fn forces(m: &Model, speed: f64, alpha_deg: f64, beta_deg: f64, inputs: &Inputs, as_json: bool) -> Result<(), InputError> {
+    let s = State {
+        velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians()) + m.wind_ned,
+        ..State::rest()
+    };
+    let t = m.terms(&s, inputs);
+    let mut terms = serde_json::Map::new();
+    for (n, w) in t.named() {
+        terms.insert(n.to_string(), wrench_json(&w));
+    }
+    let fins: Vec<Value> = m
+        .fins
+        .iter()
+        .map(|f| {
+            let flow = f.aero.flow(m.rho, &m.air_motion(&s));
+            json!({"name": f.aero.geom.name, "alpha_deg": flow.alpha.to_degrees(), "dynamic_pressure_pa": flow.q0,
+                   "normal_force": wrench_json(&f.aero.normal_force(&flow))})
+        })
+        .collect();
+    let total = t.total();
+    let acc = m.accelerations(&s, inputs);
+    let v = json!({
+        "speed_m_s": speed, "alpha_deg": alpha_deg, "beta_deg": beta_deg,
+        "axes": "body (x forward, y starboard, z down), moments about the CV",
+        "terms": terms,
+        "fins": fins,
+        "total": wrench_json(&total),
+        "accelerations": acc.as_slice(),
+    });
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Steady condition: speed {speed} m/s, alpha {alpha_deg} deg, beta {beta_deg} deg (body axes, about the CV)\n{:24} {:>11} {:>11} {:>11} {:>12} {:>12} {:>12}\n",
+            "term", "Fx N", "Fy N", "Fz N", "Mx N m", "My N m", "Mz N m"
+        );
+        for (n, w) in t.named().iter().chain(std::iter::once(&("total", total))) {
+            s += &format!(
+                "{:24} {:11.2} {:11.2} {:11.2} {:12.2} {:12.2} {:12.2}\n",
+                n, w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z
+            );
+        }
+        s
+    });
+    Ok(())
+}
+
+/// C_N (positive for a force opposing +w, i.e. "up" at positive alpha) and C_m (nose-up positive)
+/// on volume^(2/3) and volume^(1/3), about the CV.
+pub fn aero_coefficients(m: &Model, speed: f64, alpha: f64, with_fins: bool) -> (f64, f64) {
+    let s = State { velocity_m_s: velocity(speed, alpha, 0.0) + m.wind_ned, ..State::rest() };
+    let t = m.terms(&s, &Inputs::default());
+    let mut w = t.added_mass_coupling + t.hull_viscous;
+    if with_fins {
+        w += t.fin_normal + t.fin_downwash_on_hull;
+    }
+    let q = 0.5 * m.rho * speed * speed;
+    let a = m.reference_area_m2();
+    if q == 0.0 {
+        return (0.0, 0.0);
+    }
+    (-w.force.z / (q * a), w.moment.y / (q * a * m.reference_length_m()))
+}
+
+pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<(), InputError> {
+    if speed <= 0.0 {
+        return Err(InputError("--speed must be greater than zero for coefficients".into()));
+    }
+    let mut rows = Vec::new();
+    for &a in alphas_deg {
+        let (cn_h, cm_h) = aero_coefficients(m, speed, a.to_radians(), false);
+        let (cn_f, cm_f) = aero_coefficients(m, speed, a.to_radians(), true);
+        rows.push((a, cn_h, cm_h, cn_f, cm_f));
+    }
+    let v = json!({
+        "speed_m_s": speed,
+        "reference_area_m2": m.reference_area_m2(),
+        "reference_length_m": m.reference_length_m(),
+        "moment_reference": "CV",
+        "alpha_deg": rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "hull": {"cn": rows.iter().map(|r| r.1).collect::<Vec<_>>(), "cm": rows.iter().map(|r| r.2).collect::<Vec<_>>()},
+        "hull_fins": {"cn": rows.iter().map(|r| r.3).collect::<Vec<_>>(), "cm": rows.iter().map(|r| r.4).collect::<Vec<_>>()},
+    });
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Normal-force and pitching-moment coefficients (area V^(2/3) = {:.2} m^2, length V^(1/3) = {:.3} m, about the CV)\n{:>8} {:>10} {:>10} {:>12} {:>12}\n",
+            m.reference_area_m2(), m.reference_length_m(), "alpha", "CN hull", "Cm hull", "CN hull+fin", "Cm hull+fin"
+        );
+        for r in &rows {
+            s += &format!("{:8.2} {:10.5} {:10.5} {:12.5} {:12.5}\n", r.0, r.1, r.2, r.3, r.4);
+        }
+        s
+    });
+    Ok(())
+}

@@ -1,0 +1,106 @@
+//! The model commands from the outside: JSON keys the issue promises, and bad input.
+use std::process::Command;
+
+fn airship(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_airship")).args(args).output().expect("runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = airship(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).expect("one JSON object on stdout")
+}
+
+const SKYSHIP: &str = include_str!("../../../vehicles/skyship500.toml");
+
+#[test]
+fn vehicle_json_has_the_promised_keys() {
+    let v = json(&["vehicle", "--json"]);
+    assert_eq!(v["hull"]["length_m"], 52.0);
+    assert_eq!(v["hull"]["max_diameter_m"], 14.0);
+    // Published volume 5,150 m^3 (shared/data/vehicles.md); the estimated profile was fitted to it.
+    assert!((v["hull"]["volume_m3"].as_f64().unwrap() - 5150.0).abs() < 5.0);
+    assert!(v["hull"]["cv_from_nose_m"].as_f64().unwrap() > 20.0);
+    assert_eq!(v["mass"]["total_kg"], 6309.0);
+    assert_eq!(v["environment"]["air_density_kg_m3"], 1.225);
+    let fins = v["fins"].as_array().unwrap();
+    assert_eq!(fins.len(), 4);
+    // Trapezoid (8.3 + 7.0)/2 x 8.48 = 64.87 m^2, the lead's 65 m^2.
+    assert!((fins[0]["area_m2"].as_f64().unwrap() - 64.872).abs() < 1e-9);
+}
+
+#[test]
+fn added_mass_json_is_three_6x6_matrices() {
+    let v = json(&["added-mass", "lotte", "--json"]);
+    for k in ["hull", "fins", "total"] {
+        let m = v[k].as_array().unwrap();
+        assert_eq!(m.len(), 6);
+        assert!(m.iter().all(|r| r.as_array().unwrap().len() == 6));
+    }
+    let m11 = v["hull"][0][0].as_f64().unwrap();
+    assert!((m11 - 11.0).abs() < 0.55, "Table 1: 11 kg, got {m11}");
+}
+
+#[test]
+fn forces_names_every_term_and_aero_gives_both_curves() {
+    let v = json(&["forces", "--speed", "25kt", "--alpha", "4", "--beta", "-2", "--json"]);
+    for k in ["gravity", "buoyancy", "added_mass_coupling", "hull_viscous", "fin_normal", "fin_downwash_on_hull",
+              "axial_drag_hull", "axial_drag_fins", "control_surfaces", "thrust"] {
+        assert!(v["terms"][k]["force_n"].is_array(), "{k}");
+    }
+    let a = json(&["aero", "--speed", "20", "--alpha-sweep", "-4:8:2", "--json"]);
+    assert_eq!(a["alpha_deg"].as_array().unwrap().len(), 7);
+    // Fins add normal force and reduce the (unstable) Munk pitching moment at positive alpha.
+    let (cn_h, cn_f) = (a["hull"]["cn"][6].as_f64().unwrap(), a["hull_fins"]["cn"][6].as_f64().unwrap());
+    let (cm_h, cm_f) = (a["hull"]["cm"][6].as_f64().unwrap(), a["hull_fins"]["cm"][6].as_f64().unwrap());
+    assert!(cn_f > cn_h && cn_h > 0.0 && cm_f < cm_h);
+}
+
+/// Write a vehicle file with one substitution, run `vehicle` on it, expect exit 2 and the words.
+fn bad_vehicle(from: &str, to: &str, expect: &[&str]) {
+    assert!(SKYSHIP.contains(from), "fixture: {from}");
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.toml");
+    std::fs::write(&p, SKYSHIP.replacen(from, to, 1)).unwrap();
+    let (code, out, err) = airship(&["vehicle", p.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "no output on error");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.contains("bad.toml"), "names the file: {err}");
+    // "LINE" stands for the line the substituted text is on in the fixture.
+    let line = SKYSHIP[..SKYSHIP.find(from).unwrap()].matches('\n').count() + 1;
+    for e in expect {
+        let e = e.replace("LINE", &format!("line {line}:"));
+        assert!(err.contains(&e), "expected `{e}` in: {err}");
+    }
+}
+
+#[test]
+fn bad_vehicle_files_name_file_field_line_and_problem() {
+    bad_vehicle("length_m = 52.0", "length_m = -52.0", &["hull.length_m", "LINE", "greater than zero"]);
+    bad_vehicle("length_m = 52.0", "lenght_m = 52.0", &["lenght_m", "LINE"]);
+    bad_vehicle("length_m = 52.0", "", &["length_m", "missing"]);
+    bad_vehicle("total_kg = 6309.0", "total_kg = \"heavy\"", &["LINE", "invalid type"]);
+    bad_vehicle("total_kg = 6309.0", "total_kg = 0.0", &["mass.total_kg", "greater than zero"]);
+    bad_vehicle("total_kg = 6309.0", "total_kg = nan", &["mass.total_kg", "finite"]);
+    bad_vehicle("iyy = 850900.0", "iyy = inf", &["mass.inertia_kg_m2.iyy", "finite", "LINE"]);
+    bad_vehicle("root_le_station_m = 34.49", "root_le_station_m = 48.0", &["fins[0].root_le_station_m", "outside the hull", "LINE"]);
+    bad_vehicle("chord_ratio = 0.4, max_deflection_deg = 30.0, rudder_gain = 1.0", "chord_ratio = 1.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
+        &["fins[0].control.chord_ratio", "LINE"]);
+    bad_vehicle("max_diameter_m = 14.0", "max_diameter_m = 0.0", &["hull.max_diameter_m"]);
+    bad_vehicle("[hull]", "[hull", &["line"]);
+}
+
+#[test]
+fn unreadable_file_and_bad_arguments_exit_2() {
+    let (code, _, err) = airship(&["vehicle", "/nonexistent/v.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/v.toml") && err.contains("cannot read"));
+    let (code, _, err) = airship(&["forces", "--speed", "fast"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = airship(&["aero", "--speed", "10", "--alpha-sweep", "5:0:1"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = airship(&["forces", "--speed", "10", "--alpha", "nan"]);
+    assert_eq!(code, 2, "{err}");
+}
