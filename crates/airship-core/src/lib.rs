@@ -12,7 +12,9 @@ pub mod fin;
 pub mod hull;
 pub mod model;
 pub mod quad;
+pub mod sim;
 pub mod terms;
+pub mod trim;
 pub mod vehicle;
 
 pub use eom::{Inputs, State, StateDot, Terms};

@@ -1,0 +1,380 @@
+//! Time simulation: control-input plans (trim values plus signals, schedules and a speed hold) and
+//! two integrators, a fixed-step RK4 (deterministic, bit-for-bit repeatable) and an adaptive
+//! Dormand-Prince 5(4) with error control. The caller owns the state; an observer sees every step.
+
+use crate::eom::{Inputs, State};
+use crate::model::Model;
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
+
+pub type StateVector = SVector<f64, 13>;
+
+/// [u v w p q r qw qx qy qz n e d]
+pub fn to_vector(s: &State) -> StateVector {
+    let q = s.attitude.quaternion();
+    let mut x = StateVector::zeros();
+    x.fixed_rows_mut::<3>(0).copy_from(&s.velocity_m_s);
+    x.fixed_rows_mut::<3>(3).copy_from(&s.omega_rad_s);
+    x[6] = q.w;
+    x[7] = q.i;
+    x[8] = q.j;
+    x[9] = q.k;
+    x.fixed_rows_mut::<3>(10).copy_from(&s.position_ned_m);
+    x
+}
+
+/// Inverse of [`to_vector`]; the quaternion is normalised.
+pub fn from_vector(x: &StateVector) -> State {
+    State {
+        velocity_m_s: Vector3::new(x[0], x[1], x[2]),
+        omega_rad_s: Vector3::new(x[3], x[4], x[5]),
+        attitude: UnitQuaternion::from_quaternion(Quaternion::new(x[6], x[7], x[8], x[9])),
+        position_ned_m: Vector3::new(x[10], x[11], x[12]),
+    }
+}
+
+/// A command that a signal or schedule can drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Command {
+    Elevator,
+    Rudder,
+    Aileron,
+    Thrust,
+    Vectoring,
+}
+
+impl Command {
+    /// Add `v` (rad or N) to this command in `u`.
+    #[inline]
+    pub fn add(&self, u: &mut Inputs, v: f64) {
+        match self {
+            Command::Elevator => u.elevator_rad += v,
+            Command::Rudder => u.rudder_rad += v,
+            Command::Aileron => u.aileron_rad += v,
+            Command::Thrust => u.thrust_n += v,
+            Command::Vectoring => u.vectoring_rad += v,
+        }
+    }
+}
+
+/// Shapes of an input signal; values in the command's SI unit (rad or N), added to the trim value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    Step { start_s: f64, value: f64 },
+    Ramp { start_s: f64, end_s: f64, value: f64 },
+    /// +amplitude for `half_period_s`, then -amplitude for `half_period_s`, then 0.
+    Doublet { start_s: f64, half_period_s: f64, amplitude: f64 },
+    /// Linear-frequency chirp from f0 to f1 (Hz) between start and end.
+    SineSweep { start_s: f64, end_s: f64, f0_hz: f64, f1_hz: f64, amplitude: f64 },
+}
+
+impl Shape {
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Shape::Step { start_s, value } => {
+                if t >= start_s { value } else { 0.0 }
+            }
+            Shape::Ramp { start_s, end_s, value } => {
+                if t <= start_s {
+                    0.0
+                } else if t >= end_s {
+                    value
+                } else {
+                    value * (t - start_s) / (end_s - start_s)
+                }
+            }
+            Shape::Doublet { start_s, half_period_s, amplitude } => {
+                if t < start_s || t >= start_s + 2.0 * half_period_s {
+                    0.0
+                } else if t < start_s + half_period_s {
+                    amplitude
+                } else {
+                    -amplitude
+                }
+            }
+            Shape::SineSweep { start_s, end_s, f0_hz, f1_hz, amplitude } => {
+                if t < start_s || t > end_s {
+                    return 0.0;
+                }
+                let tau = t - start_s;
+                let k = (f1_hz - f0_hz) / (end_s - start_s);
+                amplitude * (2.0 * std::f64::consts::PI * (f0_hz * tau + 0.5 * k * tau * tau)).sin()
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    pub command: Command,
+    pub shape: Shape,
+}
+
+/// Piecewise-linear schedule: strictly increasing times and one column per command, held constant
+/// outside the time range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    pub time_s: Vec<f64>,
+    pub columns: Vec<(Command, Vec<f64>)>,
+}
+
+impl Schedule {
+    pub fn add_to(&self, t: f64, u: &mut Inputs) {
+        let ts = &self.time_s;
+        let n = ts.len();
+        let (i, f) = if t <= ts[0] {
+            (0, 0.0)
+        } else if t >= ts[n - 1] {
+            (n - 2, 1.0)
+        } else {
+            let i = ts.partition_point(|&x| x <= t) - 1;
+            (i, (t - ts[i]) / (ts[i + 1] - ts[i]))
+        };
+        for (c, v) in &self.columns {
+            let val = if n == 1 { v[0] } else { v[i] + f * (v[i + 1] - v[i]) };
+            c.add(u, val);
+        }
+    }
+}
+
+/// Proportional speed hold on thrust: thrust += gain (target - airspeed). The paper uses one in its
+/// rudder-step case (Sec. VI.B.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedHold {
+    pub target_m_s: f64,
+    pub gain_n_per_m_s: f64,
+}
+
+/// What the pilot and controllers command over time.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct InputPlan {
+    /// The trim inputs (including any trim aid), held unless something adds to them.
+    pub base: Inputs,
+    pub signals: Vec<Signal>,
+    pub schedule: Option<Schedule>,
+    pub speed_hold: Option<SpeedHold>,
+}
+
+impl InputPlan {
+    #[inline]
+    pub fn at(&self, m: &Model, t: f64, s: &State) -> Inputs {
+        let mut u = self.base;
+        for sig in &self.signals {
+            sig.command.add(&mut u, sig.shape.value(t));
+        }
+        if let Some(sch) = &self.schedule {
+            sch.add_to(t, &mut u);
+        }
+        if let Some(h) = &self.speed_hold {
+            let v = (s.velocity_m_s - m.wind_body(s)).norm();
+            u.thrust_n += h.gain_n_per_m_s * (h.target_m_s - v);
+        }
+        u
+    }
+}
+
+#[inline]
+fn deriv(m: &Model, plan: &InputPlan, t: f64, x: &StateVector) -> StateVector {
+    let s = from_vector(x);
+    let u = plan.at(m, t, &s);
+    let d = m.derivative(&s, &u);
+    let mut out = StateVector::zeros();
+    out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
+    out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
+    out[6] = d.attitude.w;
+    out[7] = d.attitude.i;
+    out[8] = d.attitude.j;
+    out[9] = d.attitude.k;
+    out.fixed_rows_mut::<3>(10).copy_from(&d.position);
+    out
+}
+
+/// Integrator choice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classical 4th-order Runge-Kutta with a fixed step (s).
+    Rk4 { step_s: f64 },
+    /// Dormand-Prince 5(4), error per step below atol + rtol |x| (RMS over the state), step at most
+    /// `max_step_s`.
+    Adaptive { rtol: f64, atol: f64, max_step_s: f64 },
+}
+
+/// Simulation outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimStats {
+    pub steps: usize,
+    pub rejected: usize,
+    pub derivative_evaluations: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimError {
+    pub time_s: f64,
+    pub message: String,
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "simulation stopped at t = {:.4} s: {}", self.time_s, self.message)
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// One RK4 step of the state vector (the quaternion is renormalised after the step).
+#[inline]
+pub fn rk4_step(m: &Model, plan: &InputPlan, t: f64, x: &StateVector, h: f64) -> StateVector {
+    let k1 = deriv(m, plan, t, x);
+    let k2 = deriv(m, plan, t + 0.5 * h, &(x + 0.5 * h * k1));
+    let k3 = deriv(m, plan, t + 0.5 * h, &(x + 0.5 * h * k2));
+    let k4 = deriv(m, plan, t + h, &(x + h * k3));
+    let mut xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    normalise_quaternion(&mut xn);
+    xn
+}
+
+#[inline]
+fn normalise_quaternion(x: &mut StateVector) {
+    let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
+    for i in 6..10 {
+        x[i] /= n;
+    }
+}
+
+/// Integrate from `initial` at t = 0 for `duration_s`. `observe(t, state, inputs)` is called at
+/// t = 0 and after every accepted step; return false from it to stop early.
+pub fn simulate(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+    mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    let mut x = to_vector(initial);
+    let mut t = 0.0;
+    let mut stats = SimStats { steps: 0, rejected: 0, derivative_evaluations: 0 };
+    let s0 = from_vector(&x);
+    if !observe(t, &s0, &plan.at(m, t, &s0)) {
+        return Ok(stats);
+    }
+    let check = |t: f64, x: &StateVector| -> Result<(), SimError> {
+        if x.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(SimError { time_s: t, message: "the state became non-finite (NaN or infinite)".into() })
+        }
+    };
+    match integrator {
+        Integrator::Rk4 { step_s } => {
+            let n = (duration_s / step_s).round() as usize;
+            for k in 1..=n {
+                x = rk4_step(m, plan, t, &x, step_s);
+                t = k as f64 * step_s;
+                stats.steps += 1;
+                stats.derivative_evaluations += 4;
+                check(t, &x)?;
+                let s = from_vector(&x);
+                if !observe(t, &s, &plan.at(m, t, &s)) {
+                    break;
+                }
+            }
+        }
+        Integrator::Adaptive { rtol, atol, max_step_s } => {
+            dopri5(m, plan, &mut x, duration_s, rtol, atol, max_step_s, &mut stats, &mut observe, &check)?;
+        }
+    }
+    Ok(stats)
+}
+
+// Dormand-Prince 5(4) tableau.
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+];
+const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+const B4: [f64; 7] = [
+    5179.0 / 57600.0,
+    0.0,
+    7571.0 / 16695.0,
+    393.0 / 640.0,
+    -92097.0 / 339200.0,
+    187.0 / 2100.0,
+    1.0 / 40.0,
+];
+
+#[allow(clippy::too_many_arguments)]
+fn dopri5(
+    m: &Model,
+    plan: &InputPlan,
+    x: &mut StateVector,
+    duration: f64,
+    rtol: f64,
+    atol: f64,
+    max_step: f64,
+    stats: &mut SimStats,
+    observe: &mut impl FnMut(f64, &State, &Inputs) -> bool,
+    check: &impl Fn(f64, &StateVector) -> Result<(), SimError>,
+) -> Result<(), SimError> {
+    let mut t = 0.0;
+    let mut h = max_step.min(0.01).min(duration);
+    let mut k = [StateVector::zeros(); 7];
+    k[0] = deriv(m, plan, t, x);
+    stats.derivative_evaluations += 1;
+    while t < duration - 1e-12 {
+        h = h.min(duration - t).min(max_step);
+        if h < 1e-10 {
+            return Err(SimError { time_s: t, message: "adaptive step size fell below 1e-10 s".into() });
+        }
+        for i in 1..7 {
+            let mut xi = *x;
+            for j in 0..i {
+                if A[i][j] != 0.0 {
+                    xi += (h * A[i][j]) * k[j];
+                }
+            }
+            k[i] = deriv(m, plan, t + C[i] * h, &xi);
+        }
+        stats.derivative_evaluations += 6;
+        let mut x5 = *x;
+        let mut err = StateVector::zeros();
+        for i in 0..7 {
+            x5 += (h * B5[i]) * k[i];
+            err += (h * (B5[i] - B4[i])) * k[i];
+        }
+        let mut e2 = 0.0;
+        for i in 0..13 {
+            let sc = atol + rtol * x[i].abs().max(x5[i].abs());
+            e2 += (err[i] / sc).powi(2);
+        }
+        let e = (e2 / 13.0).sqrt();
+        if e <= 1.0 {
+            t += h;
+            normalise_quaternion(&mut x5);
+            *x = x5;
+            check(t, x)?;
+            // The next step starts from the derivative at the accepted, renormalised point.
+            k[0] = deriv(m, plan, t, x);
+            stats.derivative_evaluations += 1;
+            stats.steps += 1;
+            let s = from_vector(x);
+            if !observe(t, &s, &plan.at(m, t, &s)) {
+                return Ok(());
+            }
+        } else {
+            stats.rejected += 1;
+        }
+        let factor = if e == 0.0 { 5.0 } else { (0.9 * e.powf(-0.2)).clamp(0.2, 5.0) };
+        if !factor.is_finite() {
+            return Err(SimError { time_s: t, message: "the error estimate became non-finite".into() });
+        }
+        h *= factor;
+    }
+    Ok(())
+}
