@@ -8,9 +8,15 @@ use std::path::Path;
 
 /// The vehicles built into the binary, by name. The first is the default.
 pub const BUILTIN_VEHICLES: [(&str, &str); 3] = [
-    ("skyship500", include_str!("../../../vehicles/skyship500.toml")),
+    (
+        "skyship500",
+        include_str!("../../../vehicles/skyship500.toml"),
+    ),
     ("lotte", include_str!("../../../vehicles/lotte.toml")),
-    ("ellipsoid", include_str!("../../../vehicles/ellipsoid.toml")),
+    (
+        "ellipsoid",
+        include_str!("../../../vehicles/ellipsoid.toml"),
+    ),
 ];
 
 /// A user-facing error; the CLI prints it and exits with code 2.
@@ -43,10 +49,16 @@ pub fn read_source(arg: &str, builtins: &[(&str, &str)], what: &str) -> Result<S
     if p.exists() {
         let text = std::fs::read_to_string(p)
             .map_err(|e| InputError(format!("{arg}: cannot read {what} file: {e}")))?;
-        return Ok(Source { name: arg.to_string(), text });
+        return Ok(Source {
+            name: arg.to_string(),
+            text,
+        });
     }
     if let Some((n, t)) = builtins.iter().find(|(n, _)| *n == arg) {
-        return Ok(Source { name: format!("built-in {what} `{n}`"), text: t.to_string() });
+        return Ok(Source {
+            name: format!("built-in {what} `{n}`"),
+            text: t.to_string(),
+        });
     }
     let names: Vec<&str> = builtins.iter().map(|(n, _)| *n).collect();
     Err(InputError(format!(
@@ -61,7 +73,10 @@ pub fn parse_toml<T: DeserializeOwned>(src: &Source) -> Result<T, InputError> {
         let msg = e.message().to_string();
         match e.span() {
             Some(span) => {
-                let line = src.text[..span.start.min(src.text.len())].matches('\n').count() + 1;
+                let line = src.text[..span.start.min(src.text.len())]
+                    .matches('\n')
+                    .count()
+                    + 1;
                 InputError(format!("{}: line {line}: {msg}", src.name))
             }
             None => InputError(format!("{}: {msg}", src.name)),
@@ -72,14 +87,21 @@ pub fn parse_toml<T: DeserializeOwned>(src: &Source) -> Result<T, InputError> {
 /// Describe a validation error with the line of its field where it can be found.
 pub fn spec_error(src: &Source, e: &SpecError) -> InputError {
     match locate(&src.text, &e.field) {
-        Some(line) => InputError(format!("{}: line {line}: field `{}`: {}", src.name, e.field, e.message)),
+        Some(line) => InputError(format!(
+            "{}: line {line}: field `{}`: {}",
+            src.name, e.field, e.message
+        )),
         None => InputError(format!("{}: field `{}`: {}", src.name, e.field, e.message)),
     }
 }
 
 /// Load and resolve a vehicle (default: the built-in Skyship-500).
 pub fn load_vehicle(arg: Option<&str>) -> Result<(VehicleSpec, Model), InputError> {
-    let src = read_source(arg.unwrap_or(BUILTIN_VEHICLES[0].0), &BUILTIN_VEHICLES, "vehicle")?;
+    let src = read_source(
+        arg.unwrap_or(BUILTIN_VEHICLES[0].0),
+        &BUILTIN_VEHICLES,
+        "vehicle",
+    )?;
     let spec: VehicleSpec = parse_toml(&src)?;
     let model = Model::new(&spec).map_err(|e| spec_error(&src, &e))?;
     Ok((spec, model))
@@ -105,7 +127,10 @@ pub fn locate(text: &str, path: &str) -> Option<usize> {
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.starts_with("[[") {
-            let name = line.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            let name = line
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string();
             let n = counts.entry(name.clone()).or_insert(0);
             header = name.split('.').map(|s| (s.to_string(), None)).collect();
             if let Some(last) = header.last_mut() {
@@ -175,7 +200,11 @@ pub fn parse_range(s: &str) -> Result<Vec<f64>, String> {
     if parts.len() != 3 {
         return Err(bad());
     }
-    let v: Vec<f64> = parts.iter().map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    let v: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
     let (a, b, st) = (v[0], v[1], v[2]);
     if !(a.is_finite() && b.is_finite() && st.is_finite()) || st <= 0.0 || b < a {
         return Err(bad());
@@ -206,8 +235,15 @@ mod tests {
     fn speeds_and_ranges() {
         assert!((parse_speed("25kt").unwrap() - 12.861).abs() < 1e-3);
         assert_eq!(parse_speed("12.5").unwrap(), 12.5);
-        assert!(parse_speed("fast").is_err() && parse_speed("-1").is_err() && parse_speed("nan").is_err());
-        assert_eq!(parse_range("-2:2:1").unwrap(), vec![-2.0, -1.0, 0.0, 1.0, 2.0]);
+        assert!(
+            parse_speed("fast").is_err()
+                && parse_speed("-1").is_err()
+                && parse_speed("nan").is_err()
+        );
+        assert_eq!(
+            parse_range("-2:2:1").unwrap(),
+            vec![-2.0, -1.0, 0.0, 1.0, 2.0]
+        );
         assert!(parse_range("1:0:1").is_err() && parse_range("0:1:0").is_err());
     }
 }

@@ -2,12 +2,17 @@
 //! and prints. Every error a user can cause exits with code 2 and a message naming what is wrong.
 
 mod commands;
+mod files;
 mod input;
 mod output;
+mod plot;
+mod scenario;
 
+use airship_core::trim::{AidAxis, TrimVar};
 use airship_core::Inputs;
 use clap::{Parser, Subcommand};
 use input::{parse_speed, parse_sweep, InputError, Sweep};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -73,6 +78,59 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a scenario (default: the built-in elevator doublet at 25 kt): writes DIR/time_history.csv
+    /// (all states, inputs, airspeed, alpha, beta and every force term) and DIR/response.svg/.png.
+    /// A scenario with [turn_sweep] writes DIR/turn_sweep.csv/.svg/.png instead. SCENARIO is a
+    /// file or a built-in name (elevator_doublet, rudder_step, steady_turns).
+    Simulate {
+        scenario: Option<String>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Override the scenario's duration (s).
+        #[arg(long)]
+        duration: Option<f64>,
+    },
+    /// Trim in steady straight flight: states, controls and the residual of every equation.
+    Trim {
+        vehicle: Option<String>,
+        #[arg(long, value_parser = parse_speed)]
+        speed: f64,
+        /// Climb angle (deg).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        climb: f64,
+        /// Explicit trim aids the solver may use, comma separated: force_x, force_y, force_z,
+        /// moment_x, moment_y, moment_z (reported with the result).
+        #[arg(long, value_delimiter = ',')]
+        trim_aid: Vec<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Steady turns: yaw rate and turn radius for each rudder angle, speed held by thrust
+    /// (the form of the paper's Fig. 16). Writes DIR/turn_sweep.csv/.svg/.png.
+    Turn {
+        vehicle: Option<String>,
+        #[arg(long, value_parser = parse_speed)]
+        speed: f64,
+        /// A:B:STEP in degrees, e.g. -30:30:5.
+        #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
+        rudder: Sweep,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn parse_aids(names: &[String]) -> Result<Vec<TrimVar>, InputError> {
+    names
+        .iter()
+        .map(|n| {
+            AidAxis::parse(n.trim()).map(TrimVar::Aid).ok_or_else(|| {
+                InputError(format!("--trim-aid: `{n}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"))
+            })
+        })
+        .collect()
 }
 
 fn finite_arg(name: &str, v: f64) -> Result<f64, InputError> {
@@ -93,7 +151,16 @@ fn run(cli: Cli) -> Result<(), InputError> {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::model::added_mass(&m, json)
         }
-        Command::Forces { vehicle, speed, alpha, beta, elevator, rudder, thrust, json } => {
+        Command::Forces {
+            vehicle,
+            speed,
+            alpha,
+            beta,
+            elevator,
+            rudder,
+            thrust,
+            json,
+        } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             let inputs = Inputs {
                 elevator_rad: finite_arg("elevator", elevator)?.to_radians(),
@@ -101,11 +168,54 @@ fn run(cli: Cli) -> Result<(), InputError> {
                 thrust_n: finite_arg("thrust", thrust)?,
                 ..Default::default()
             };
-            commands::model::forces(&m, speed, finite_arg("alpha", alpha)?, finite_arg("beta", beta)?, &inputs, json)
+            commands::model::forces(
+                &m,
+                speed,
+                finite_arg("alpha", alpha)?,
+                finite_arg("beta", beta)?,
+                &inputs,
+                json,
+            )
         }
-        Command::Aero { vehicle, speed, alpha_sweep, json } => {
+        Command::Aero {
+            vehicle,
+            speed,
+            alpha_sweep,
+            json,
+        } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::model::aero(&m, speed, &alpha_sweep.0, json)
+        }
+        Command::Simulate {
+            scenario,
+            out,
+            duration,
+        } => commands::flight::simulate_cmd(scenario.as_deref(), &out, duration),
+        Command::Trim {
+            vehicle,
+            speed,
+            climb,
+            trim_aid,
+            json,
+        } => {
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            commands::flight::trim_cmd(
+                &m,
+                speed,
+                finite_arg("climb", climb)?,
+                &parse_aids(&trim_aid)?,
+                json,
+            )
+        }
+        Command::Turn {
+            vehicle,
+            speed,
+            rudder,
+            out,
+            json,
+        } => {
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            commands::flight::turn_cmd(&m, speed, &rudder.0, &out, json)
         }
     }
 }

@@ -12,10 +12,17 @@ pub fn emit(as_json: bool, v: &Value, text: impl FnOnce() -> String) {
 }
 
 pub fn matrix_json<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Value {
-    Value::from((0..m.nrows()).map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>())
+    Value::from(
+        (0..m.nrows())
+            .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect::<Vec<f64>>())
+            .collect::<Vec<_>>(),
+    )
 }
 
-pub fn matrix_text<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>, indent: &str) -> String {
+pub fn matrix_text<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
+    m: &Matrix<f64, R, C, S>,
+    indent: &str,
+) -> String {
     let mut s = String::new();
     for r in 0..m.nrows() {
         s += indent;

@@ -2,8 +2,15 @@
 use std::process::Command;
 
 fn airship(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airship")).args(args).output().expect("runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_airship"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
@@ -44,16 +51,34 @@ fn added_mass_json_is_three_6x6_matrices() {
 
 #[test]
 fn forces_names_every_term_and_aero_gives_both_curves() {
-    let v = json(&["forces", "--speed", "25kt", "--alpha", "4", "--beta", "-2", "--json"]);
-    for k in ["gravity", "buoyancy", "added_mass_coupling", "hull_viscous", "fin_normal", "fin_downwash_on_hull",
-              "axial_drag_hull", "axial_drag_fins", "control_surfaces", "thrust"] {
+    let v = json(&[
+        "forces", "--speed", "25kt", "--alpha", "4", "--beta", "-2", "--json",
+    ]);
+    for k in [
+        "gravity",
+        "buoyancy",
+        "added_mass_coupling",
+        "hull_viscous",
+        "fin_normal",
+        "fin_downwash_on_hull",
+        "axial_drag_hull",
+        "axial_drag_fins",
+        "control_surfaces",
+        "thrust",
+    ] {
         assert!(v["terms"][k]["force_n"].is_array(), "{k}");
     }
     let a = json(&["aero", "--speed", "20", "--alpha-sweep", "-4:8:2", "--json"]);
     assert_eq!(a["alpha_deg"].as_array().unwrap().len(), 7);
     // Fins add normal force and reduce the (unstable) Munk pitching moment at positive alpha.
-    let (cn_h, cn_f) = (a["hull"]["cn"][6].as_f64().unwrap(), a["hull_fins"]["cn"][6].as_f64().unwrap());
-    let (cm_h, cm_f) = (a["hull"]["cm"][6].as_f64().unwrap(), a["hull_fins"]["cm"][6].as_f64().unwrap());
+    let (cn_h, cn_f) = (
+        a["hull"]["cn"][6].as_f64().unwrap(),
+        a["hull_fins"]["cn"][6].as_f64().unwrap(),
+    );
+    let (cm_h, cm_f) = (
+        a["hull"]["cm"][6].as_f64().unwrap(),
+        a["hull_fins"]["cm"][6].as_f64().unwrap(),
+    );
     assert!(cn_f > cn_h && cn_h > 0.0 && cm_f < cm_h);
 }
 
@@ -78,17 +103,48 @@ fn bad_vehicle(from: &str, to: &str, expect: &[&str]) {
 
 #[test]
 fn bad_vehicle_files_name_file_field_line_and_problem() {
-    bad_vehicle("length_m = 52.0", "length_m = -52.0", &["hull.length_m", "LINE", "greater than zero"]);
+    bad_vehicle(
+        "length_m = 52.0",
+        "length_m = -52.0",
+        &["hull.length_m", "LINE", "greater than zero"],
+    );
     bad_vehicle("length_m = 52.0", "lenght_m = 52.0", &["lenght_m", "LINE"]);
     bad_vehicle("length_m = 52.0", "", &["length_m", "missing"]);
-    bad_vehicle("total_kg = 6309.0", "total_kg = \"heavy\"", &["LINE", "invalid type"]);
-    bad_vehicle("total_kg = 6309.0", "total_kg = 0.0", &["mass.total_kg", "greater than zero"]);
-    bad_vehicle("total_kg = 6309.0", "total_kg = nan", &["mass.total_kg", "finite"]);
-    bad_vehicle("iyy = 850900.0", "iyy = inf", &["mass.inertia_kg_m2.iyy", "finite", "LINE"]);
-    bad_vehicle("root_le_station_m = 34.49", "root_le_station_m = 48.0", &["fins[0].root_le_station_m", "outside the hull", "LINE"]);
-    bad_vehicle("chord_ratio = 0.4, max_deflection_deg = 30.0, rudder_gain = 1.0", "chord_ratio = 1.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
-        &["fins[0].control.chord_ratio", "LINE"]);
-    bad_vehicle("max_diameter_m = 14.0", "max_diameter_m = 0.0", &["hull.max_diameter_m"]);
+    bad_vehicle(
+        "total_kg = 6309.0",
+        "total_kg = \"heavy\"",
+        &["LINE", "invalid type"],
+    );
+    bad_vehicle(
+        "total_kg = 6309.0",
+        "total_kg = 0.0",
+        &["mass.total_kg", "greater than zero"],
+    );
+    bad_vehicle(
+        "total_kg = 6309.0",
+        "total_kg = nan",
+        &["mass.total_kg", "finite"],
+    );
+    bad_vehicle(
+        "iyy = 850900.0",
+        "iyy = inf",
+        &["mass.inertia_kg_m2.iyy", "finite", "LINE"],
+    );
+    bad_vehicle(
+        "root_le_station_m = 34.49",
+        "root_le_station_m = 48.0",
+        &["fins[0].root_le_station_m", "outside the hull", "LINE"],
+    );
+    bad_vehicle(
+        "chord_ratio = 0.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
+        "chord_ratio = 1.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
+        &["fins[0].control.chord_ratio", "LINE"],
+    );
+    bad_vehicle(
+        "max_diameter_m = 14.0",
+        "max_diameter_m = 0.0",
+        &["hull.max_diameter_m"],
+    );
     bad_vehicle("[hull]", "[hull", &["line"]);
 }
 

@@ -4,7 +4,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector3};
 
 fn skyship() -> Model {
-    let spec: VehicleSpec = toml::from_str(include_str!("../../../vehicles/skyship500.toml")).unwrap();
+    let spec: VehicleSpec =
+        toml::from_str(include_str!("../../../vehicles/skyship500.toml")).unwrap();
     Model::new(&spec).unwrap()
 }
 
@@ -17,8 +18,15 @@ fn derivative(c: &mut Criterion) {
         attitude: UnitQuaternion::from_euler_angles(0.02, 0.05, 0.3),
         position_ned_m: Vector3::zeros(),
     };
-    let u = Inputs { elevator_rad: 0.05, rudder_rad: -0.1, thrust_n: 2000.0, ..Default::default() };
-    c.bench_function("state_derivative_skyship500", |b| b.iter(|| m.derivative(black_box(&s), black_box(&u))));
+    let u = Inputs {
+        elevator_rad: 0.05,
+        rudder_rad: -0.1,
+        thrust_n: 2000.0,
+        ..Default::default()
+    };
+    c.bench_function("state_derivative_skyship500", |b| {
+        b.iter(|| m.derivative(black_box(&s), black_box(&u)))
+    });
     c.bench_function("model_build_skyship500", |b| b.iter(skyship));
 }
 

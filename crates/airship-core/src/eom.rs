@@ -78,7 +78,11 @@ pub struct Inputs {
 
 impl Inputs {
     pub fn surfaces(&self) -> SurfaceCommands {
-        SurfaceCommands { elevator: self.elevator_rad, rudder: self.rudder_rad, aileron: self.aileron_rad }
+        SurfaceCommands {
+            elevator: self.elevator_rad,
+            rudder: self.rudder_rad,
+            aileron: self.aileron_rad,
+        }
     }
 }
 
@@ -135,14 +139,20 @@ impl Model {
     /// The air-relative motion of the CV.
     #[inline]
     pub fn air_motion(&self, s: &State) -> AirMotion {
-        AirMotion { v_air: s.velocity_m_s - self.wind_body(s), omega: s.omega_rad_s }
+        AirMotion {
+            v_air: s.velocity_m_s - self.wind_body(s),
+            omega: s.omega_rad_s,
+        }
     }
 
     /// Every term at a state and input.
     pub fn terms(&self, s: &State, u: &Inputs) -> Terms {
         let down = s.attitude.inverse_transform_vector(&Vector3::z());
         let wind_b = self.wind_body(s);
-        let air = AirMotion { v_air: s.velocity_m_s - wind_b, omega: s.omega_rad_s };
+        let air = AirMotion {
+            v_air: s.velocity_m_s - wind_b,
+            omega: s.omega_rad_s,
+        };
         let rho = self.rho;
         let cmd = u.surfaces();
         let mut t = Terms {
@@ -156,7 +166,11 @@ impl Model {
                 &s.omega_rad_s,
             ),
             added_mass_coupling: added_mass::coupling(&self.added_mass_blocks, &air),
-            added_mass_wind: added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b),
+            added_mass_wind: added_mass::steady_wind(
+                &self.added_mass_blocks,
+                &s.omega_rad_s,
+                &wind_b,
+            ),
             hull_viscous: self.crossflow.eval(rho, &air),
             axial_drag_hull: axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
             external: u.external,

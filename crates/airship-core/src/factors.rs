@@ -38,7 +38,10 @@ pub fn interp_clamped(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 
 fn columns(text: &str) -> (Vec<f64>, Vec<f64>) {
     let rows = parse_csv(text);
-    (rows.iter().map(|r| r[0]).collect(), rows.iter().map(|r| r[1]).collect())
+    (
+        rows.iter().map(|r| r[0]).collect(),
+        rows.iter().map(|r| r[1]).collect(),
+    )
 }
 
 /// Lamb's added-mass factors of a prolate spheroid (the paper's Fig. 2, Eq. 8).
@@ -57,7 +60,11 @@ pub struct LambFactors {
 pub fn lamb(fineness: f64) -> LambFactors {
     let e2 = 1.0 - 1.0 / (fineness * fineness);
     if e2 < 1e-6 {
-        return LambFactors { k1: 0.5, k2: 0.5, k_prime: 0.0 };
+        return LambFactors {
+            k1: 0.5,
+            k2: 0.5,
+            k_prime: 0.0,
+        };
     }
     let e = e2.sqrt();
     let l = 0.5 * ((1.0 + e) / (1.0 - e)).ln();

@@ -25,12 +25,13 @@ fn chordwise_points(spec: &ChordwiseSpec) -> Vec<(f64, f64)> {
                 .map(|(th, w)| (0.5 * (1.0 - th.cos()), 2.0 * (1.0 + th.cos()) * w))
                 .collect()
         }
-        ChordwiseSpec::Table { x_over_c, dcp_dalpha } => {
-            quad::points(x_over_c[0], x_over_c[x_over_c.len() - 1], 16)
-                .into_iter()
-                .map(|(xi, w)| (xi, factors::interp_clamped(x_over_c, dcp_dalpha, xi) * w))
-                .collect()
-        }
+        ChordwiseSpec::Table {
+            x_over_c,
+            dcp_dalpha,
+        } => quad::points(x_over_c[0], x_over_c[x_over_c.len() - 1], 16)
+            .into_iter()
+            .map(|(xi, w)| (xi, factors::interp_clamped(x_over_c, dcp_dalpha, xi) * w))
+            .collect(),
     }
 }
 
@@ -162,7 +163,10 @@ impl FinGeometry {
             }
         };
         clip(self.root_le_station_m - station, self.tan_le_sweep);
-        clip(station - self.root_le_station_m - self.root_chord_m, -(self.tan_le_sweep + dc));
+        clip(
+            station - self.root_le_station_m - self.root_chord_m,
+            -(self.tan_le_sweep + dc),
+        );
         (hi >= lo && lo <= self.s_root_m + 1e-9).then_some(hi)
     }
 

@@ -13,7 +13,10 @@ pub enum ProfileSpec {
     /// Radius table: stations as a fraction of length (0 = nose, 1 = tail, increasing) and radius as
     /// a fraction of the maximum radius. Interpolated by a monotone cubic (Fritsch-Carlson PCHIP),
     /// so it is smooth (C1) and does not overshoot between points.
-    Table { x_over_l: Vec<f64>, r_over_rmax: Vec<f64> },
+    Table {
+        x_over_l: Vec<f64>,
+        r_over_rmax: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -50,7 +53,11 @@ impl Pchip {
             d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
             d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
         }
-        Pchip { x: x.to_vec(), y: y.to_vec(), d }
+        Pchip {
+            x: x.to_vec(),
+            y: y.to_vec(),
+            d,
+        }
     }
 
     fn segment(&self, t: f64) -> usize {
@@ -114,9 +121,10 @@ impl Hull {
     pub fn new(length_m: f64, max_diameter_m: f64, spec: &ProfileSpec) -> Hull {
         let profile = match spec {
             ProfileSpec::Ellipsoid => Profile::Ellipsoid,
-            ProfileSpec::Table { x_over_l, r_over_rmax } => {
-                Profile::Table(Pchip::new(x_over_l, r_over_rmax))
-            }
+            ProfileSpec::Table {
+                x_over_l,
+                r_over_rmax,
+            } => Profile::Table(Pchip::new(x_over_l, r_over_rmax)),
         };
         let mut hull = Hull {
             length_m,
@@ -225,11 +233,17 @@ mod tests {
         // A dense table of the exact ellipse: PCHIP must recover the volume to < 0.1 %.
         let n = 201;
         let xs: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
-        let rs: Vec<f64> = xs.iter().map(|x| (1.0 - (2.0 * x - 1.0_f64).powi(2)).sqrt()).collect();
+        let rs: Vec<f64> = xs
+            .iter()
+            .map(|x| (1.0 - (2.0 * x - 1.0_f64).powi(2)).sqrt())
+            .collect();
         let t = Hull::new(
             16.0,
             4.0,
-            &ProfileSpec::Table { x_over_l: xs, r_over_rmax: rs },
+            &ProfileSpec::Table {
+                x_over_l: xs,
+                r_over_rmax: rs,
+            },
         );
         let e = Hull::new(16.0, 4.0, &ProfileSpec::Ellipsoid);
         assert!((t.volume_m3 - e.volume_m3).abs() / e.volume_m3 < 1e-3);

@@ -62,7 +62,11 @@ fn steiner(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
 impl Model {
     pub fn new(spec: &VehicleSpec) -> Result<Model, SpecError> {
         spec.validate()?;
-        let hull = Hull::new(spec.hull.length_m, spec.hull.max_diameter_m, &spec.hull.profile);
+        let hull = Hull::new(
+            spec.hull.length_m,
+            spec.hull.max_diameter_m,
+            &spec.hull.profile,
+        );
         let env = &spec.environment;
         let rho = env.air_density_kg_m3;
         let lamb = factors::lamb(hull.fineness());
@@ -86,12 +90,24 @@ impl Model {
             });
         }
         let mut mass_matrix = Matrix6::zeros();
-        mass_matrix.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
-        mass_matrix.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-m * skew(&cg)));
-        mass_matrix.fixed_view_mut::<3, 3>(3, 0).copy_from(&(m * skew(&cg)));
-        mass_matrix.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia_cv);
+        mass_matrix
+            .fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * m));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-m * skew(&cg)));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(m * skew(&cg)));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&inertia_cv);
 
-        let geoms: Vec<FinGeometry> = spec.fins.iter().map(|f| FinGeometry::new(f, &hull)).collect();
+        let geoms: Vec<FinGeometry> = spec
+            .fins
+            .iter()
+            .map(|f| FinGeometry::new(f, &hull))
+            .collect();
         let added_mass_hull = added_mass::hull_matrix(&hull, &lamb, rho);
         let added_mass_fins =
             added_mass::fin_matrix(&geoms, &hull, rho, ae.fin_added_mass_efficiency);
@@ -101,9 +117,13 @@ impl Model {
             message: "the total mass matrix M + M_A is singular".into(),
         })?;
 
-        let eta = ae.crossflow_eta.unwrap_or_else(|| factors::crossflow_eta(hull.fineness()));
+        let eta = ae
+            .crossflow_eta
+            .unwrap_or_else(|| factors::crossflow_eta(hull.fineness()));
         let crossflow = CrossflowGeometry::new(&hull, &lamb, eta, ae.crossflow_drag_coefficient);
-        let hull_area = ae.hull_drag_area_m2.unwrap_or(hull.volume_m3.powf(2.0 / 3.0));
+        let hull_area = ae
+            .hull_drag_area_m2
+            .unwrap_or(hull.volume_m3.powf(2.0 / 3.0));
         let total_fin_area: f64 = geoms.iter().map(|g| g.area_m2).sum();
         let fin_ref_area = ae.fin_drag_area_m2.unwrap_or(total_fin_area);
 
@@ -113,7 +133,10 @@ impl Model {
             .zip(geoms)
             .map(|(fs, geom)| {
                 let kappa = fs.lift_slope_ratio.unwrap_or_else(|| {
-                    factors::lift_slope_ratio(geom.effective_aspect_ratio, geom.half_chord_sweep_rad)
+                    factors::lift_slope_ratio(
+                        geom.effective_aspect_ratio,
+                        geom.half_chord_sweep_rad,
+                    )
                 });
                 let flap = fs.control.as_ref().map(|c| {
                     let tau = factors::flap_tau(c.chord_ratio);
@@ -139,7 +162,11 @@ impl Model {
                             + s_mid * geom.span_dir,
                     }
                 });
-                let share = if total_fin_area > 0.0 { geom.area_m2 / total_fin_area } else { 0.0 };
+                let share = if total_fin_area > 0.0 {
+                    geom.area_m2 / total_fin_area
+                } else {
+                    0.0
+                };
                 let downwash = DownwashGeometry::new(&geom, &hull);
                 FinModel {
                     aero: FinAero {

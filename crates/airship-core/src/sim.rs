@@ -59,12 +59,29 @@ impl Command {
 /// Shapes of an input signal; values in the command's SI unit (rad or N), added to the trim value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
-    Step { start_s: f64, value: f64 },
-    Ramp { start_s: f64, end_s: f64, value: f64 },
+    Step {
+        start_s: f64,
+        value: f64,
+    },
+    Ramp {
+        start_s: f64,
+        end_s: f64,
+        value: f64,
+    },
     /// +amplitude for `half_period_s`, then -amplitude for `half_period_s`, then 0.
-    Doublet { start_s: f64, half_period_s: f64, amplitude: f64 },
+    Doublet {
+        start_s: f64,
+        half_period_s: f64,
+        amplitude: f64,
+    },
     /// Linear-frequency chirp from f0 to f1 (Hz) between start and end.
-    SineSweep { start_s: f64, end_s: f64, f0_hz: f64, f1_hz: f64, amplitude: f64 },
+    SineSweep {
+        start_s: f64,
+        end_s: f64,
+        f0_hz: f64,
+        f1_hz: f64,
+        amplitude: f64,
+    },
 }
 
 impl Shape {
@@ -72,9 +89,17 @@ impl Shape {
     pub fn value(&self, t: f64) -> f64 {
         match *self {
             Shape::Step { start_s, value } => {
-                if t >= start_s { value } else { 0.0 }
+                if t >= start_s {
+                    value
+                } else {
+                    0.0
+                }
             }
-            Shape::Ramp { start_s, end_s, value } => {
+            Shape::Ramp {
+                start_s,
+                end_s,
+                value,
+            } => {
                 if t <= start_s {
                     0.0
                 } else if t >= end_s {
@@ -83,7 +108,11 @@ impl Shape {
                     value * (t - start_s) / (end_s - start_s)
                 }
             }
-            Shape::Doublet { start_s, half_period_s, amplitude } => {
+            Shape::Doublet {
+                start_s,
+                half_period_s,
+                amplitude,
+            } => {
                 if t < start_s || t >= start_s + 2.0 * half_period_s {
                     0.0
                 } else if t < start_s + half_period_s {
@@ -92,7 +121,13 @@ impl Shape {
                     -amplitude
                 }
             }
-            Shape::SineSweep { start_s, end_s, f0_hz, f1_hz, amplitude } => {
+            Shape::SineSweep {
+                start_s,
+                end_s,
+                f0_hz,
+                f1_hz,
+                amplitude,
+            } => {
                 if t < start_s || t > end_s {
                     return 0.0;
                 }
@@ -131,7 +166,11 @@ impl Schedule {
             (i, (t - ts[i]) / (ts[i + 1] - ts[i]))
         };
         for (c, v) in &self.columns {
-            let val = if n == 1 { v[0] } else { v[i] + f * (v[i + 1] - v[i]) };
+            let val = if n == 1 {
+                v[0]
+            } else {
+                v[i] + f * (v[i + 1] - v[i])
+            };
             c.add(u, val);
         }
     }
@@ -196,7 +235,11 @@ pub enum Integrator {
     Rk4 { step_s: f64 },
     /// Dormand-Prince 5(4), error per step below atol + rtol |x| (RMS over the state), step at most
     /// `max_step_s`.
-    Adaptive { rtol: f64, atol: f64, max_step_s: f64 },
+    Adaptive {
+        rtol: f64,
+        atol: f64,
+        max_step_s: f64,
+    },
 }
 
 /// Simulation outcome.
@@ -215,7 +258,11 @@ pub struct SimError {
 
 impl std::fmt::Display for SimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "simulation stopped at t = {:.4} s: {}", self.time_s, self.message)
+        write!(
+            f,
+            "simulation stopped at t = {:.4} s: {}",
+            self.time_s, self.message
+        )
     }
 }
 
@@ -253,7 +300,11 @@ pub fn simulate(
 ) -> Result<SimStats, SimError> {
     let mut x = to_vector(initial);
     let mut t = 0.0;
-    let mut stats = SimStats { steps: 0, rejected: 0, derivative_evaluations: 0 };
+    let mut stats = SimStats {
+        steps: 0,
+        rejected: 0,
+        derivative_evaluations: 0,
+    };
     let s0 = from_vector(&x);
     if !observe(t, &s0, &plan.at(m, t, &s0)) {
         return Ok(stats);
@@ -262,7 +313,10 @@ pub fn simulate(
         if x.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(SimError { time_s: t, message: "the state became non-finite (NaN or infinite)".into() })
+            Err(SimError {
+                time_s: t,
+                message: "the state became non-finite (NaN or infinite)".into(),
+            })
         }
     };
     match integrator {
@@ -280,8 +334,23 @@ pub fn simulate(
                 }
             }
         }
-        Integrator::Adaptive { rtol, atol, max_step_s } => {
-            dopri5(m, plan, &mut x, duration_s, rtol, atol, max_step_s, &mut stats, &mut observe, &check)?;
+        Integrator::Adaptive {
+            rtol,
+            atol,
+            max_step_s,
+        } => {
+            dopri5(
+                m,
+                plan,
+                &mut x,
+                duration_s,
+                rtol,
+                atol,
+                max_step_s,
+                &mut stats,
+                &mut observe,
+                &check,
+            )?;
         }
     }
     Ok(stats)
@@ -294,11 +363,40 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
-const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+const B5: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
 const B4: [f64; 7] = [
     5179.0 / 57600.0,
     0.0,
@@ -330,7 +428,10 @@ fn dopri5(
     while t < duration - 1e-12 {
         h = h.min(duration - t).min(max_step);
         if h < 1e-10 {
-            return Err(SimError { time_s: t, message: "adaptive step size fell below 1e-10 s".into() });
+            return Err(SimError {
+                time_s: t,
+                message: "adaptive step size fell below 1e-10 s".into(),
+            });
         }
         for i in 1..7 {
             let mut xi = *x;
@@ -370,9 +471,16 @@ fn dopri5(
         } else {
             stats.rejected += 1;
         }
-        let factor = if e == 0.0 { 5.0 } else { (0.9 * e.powf(-0.2)).clamp(0.2, 5.0) };
+        let factor = if e == 0.0 {
+            5.0
+        } else {
+            (0.9 * e.powf(-0.2)).clamp(0.2, 5.0)
+        };
         if !factor.is_finite() {
-            return Err(SimError { time_s: t, message: "the error estimate became non-finite".into() });
+            return Err(SimError {
+                time_s: t,
+                message: "the error estimate became non-finite".into(),
+            });
         }
         h *= factor;
     }

@@ -24,13 +24,25 @@ pub enum AidAxis {
 }
 
 impl AidAxis {
-    pub const ALL: [AidAxis; 6] =
-        [AidAxis::ForceX, AidAxis::ForceY, AidAxis::ForceZ, AidAxis::MomentX, AidAxis::MomentY, AidAxis::MomentZ];
+    pub const ALL: [AidAxis; 6] = [
+        AidAxis::ForceX,
+        AidAxis::ForceY,
+        AidAxis::ForceZ,
+        AidAxis::MomentX,
+        AidAxis::MomentY,
+        AidAxis::MomentZ,
+    ];
     pub fn name(&self) -> &'static str {
-        ["force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"][self.index()]
+        [
+            "force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z",
+        ][self.index()]
     }
     pub fn unit(&self) -> &'static str {
-        if self.index() < 3 { "N" } else { "N m" }
+        if self.index() < 3 {
+            "N"
+        } else {
+            "N m"
+        }
     }
     pub fn index(&self) -> usize {
         AidAxis::ALL.iter().position(|a| a == self).unwrap()
@@ -96,7 +108,12 @@ impl TrimRequest {
         };
         if speed_m_s < HOVER_SPEED_M_S {
             let heaviness_n = (m.mass_kg - m.displaced_air_kg()) * m.g;
-            req.free = vec![TrimVar::Theta, TrimVar::Phi, TrimVar::Thrust, TrimVar::Vectoring];
+            req.free = vec![
+                TrimVar::Theta,
+                TrimVar::Phi,
+                TrimVar::Thrust,
+                TrimVar::Vectoring,
+            ];
             req.inputs.thrust_n = heaviness_n.abs();
             req.inputs.vectoring_rad = std::f64::consts::FRAC_PI_2.copysign(heaviness_n);
         }
@@ -175,7 +192,13 @@ struct Problem<'a> {
 
 impl Problem<'_> {
     fn scale_of(&self, v: TrimVar) -> f64 {
-        let max_thrust: f64 = self.m.thrusters.iter().map(|t| t.max_thrust_n).sum::<f64>().max(1.0);
+        let max_thrust: f64 = self
+            .m
+            .thrusters
+            .iter()
+            .map(|t| t.max_thrust_n)
+            .sum::<f64>()
+            .max(1.0);
         let mg = self.m.mass_kg * self.m.g.max(1.0);
         match v {
             TrimVar::Thrust => max_thrust,
@@ -189,7 +212,8 @@ impl Problem<'_> {
     /// State and inputs for scaled unknowns z.
     fn build(&self, z: &[f64]) -> (State, Inputs, [f64; 5]) {
         let r = self.req;
-        let (mut alpha, mut beta, mut theta, mut phi, mut turn) = (0.0, 0.0, r.climb_rad, 0.0, r.turn_rate_rad_s);
+        let (mut alpha, mut beta, mut theta, mut phi, mut turn) =
+            (0.0, 0.0, r.climb_rad, 0.0, r.turn_rate_rad_s);
         let mut u = r.inputs;
         let mut ext = u.external.to_vector();
         for (k, v) in r.free.iter().enumerate() {
@@ -211,7 +235,11 @@ impl Problem<'_> {
         u.external = Wrench::from_vector(&ext);
         let att = UnitQuaternion::from_euler_angles(phi, theta, 0.0);
         let v_air = r.speed_m_s
-            * Vector3::new(alpha.cos() * beta.cos(), beta.sin(), alpha.sin() * beta.cos());
+            * Vector3::new(
+                alpha.cos() * beta.cos(),
+                beta.sin(),
+                alpha.sin() * beta.cos(),
+            );
         let s = State {
             velocity_m_s: v_air + att.inverse_transform_vector(&self.m.wind_ned),
             omega_rad_s: att.inverse_transform_vector(&Vector3::new(0.0, 0.0, turn)),
@@ -246,9 +274,19 @@ pub fn trim(m: &Model, req: &TrimRequest) -> Result<TrimResult, TrimError> {
 }
 
 /// As [`trim`], starting from a previous result (continuation).
-pub fn trim_from(m: &Model, req: &TrimRequest, start: Option<&TrimResult>) -> Result<TrimResult, TrimError> {
+pub fn trim_from(
+    m: &Model,
+    req: &TrimRequest,
+    start: Option<&TrimResult>,
+) -> Result<TrimResult, TrimError> {
     let g = m.g.max(1e-3);
-    let mut p = Problem { m, req, scales: Vec::new(), lin_scale: g, ang_scale: g / m.hull.length_m };
+    let mut p = Problem {
+        m,
+        req,
+        scales: Vec::new(),
+        lin_scale: g,
+        ang_scale: g / m.hull.length_m,
+    };
     p.scales = req.free.iter().map(|v| p.scale_of(*v)).collect();
     let n = req.free.len();
     let mut z: Vec<f64> = req
@@ -340,13 +378,20 @@ pub fn trim_from(m: &Model, req: &TrimRequest, start: Option<&TrimResult>) -> Re
         residual: r,
         iterations,
     };
-    let (worst, value) = r
-        .iter()
-        .enumerate()
-        .fold((0, 0.0_f64), |acc, (i, v)| if v.abs() > acc.1 { (i, v.abs()) } else { acc });
+    let (worst, value) = r.iter().enumerate().fold((0, 0.0_f64), |acc, (i, v)| {
+        if v.abs() > acc.1 {
+            (i, v.abs())
+        } else {
+            acc
+        }
+    });
     // Converged but a control beyond its limit (clamped by the model) does not count.
     if value > 1e-8 {
-        return Err(TrimError { equation: EQUATIONS[worst], residual: value, best: Box::new(result) });
+        return Err(TrimError {
+            equation: EQUATIONS[worst],
+            residual: value,
+            best: Box::new(result),
+        });
     }
     Ok(result)
 }
@@ -358,7 +403,10 @@ pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
         speed_m_s,
         climb_rad: 0.0,
         turn_rate_rad_s: 0.0,
-        inputs: Inputs { rudder_rad, ..Inputs::default() },
+        inputs: Inputs {
+            rudder_rad,
+            ..Inputs::default()
+        },
         free: vec![
             TrimVar::Alpha,
             TrimVar::Beta,
@@ -373,7 +421,11 @@ pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
 
 /// Steady turns for each rudder angle (rad), solved by continuation outwards from the angle
 /// nearest zero so each solve starts next to its neighbour's solution. Results in input order.
-pub fn steady_turn_sweep(m: &Model, speed_m_s: f64, rudders_rad: &[f64]) -> Vec<Result<TrimResult, TrimError>> {
+pub fn steady_turn_sweep(
+    m: &Model,
+    speed_m_s: f64,
+    rudders_rad: &[f64],
+) -> Vec<Result<TrimResult, TrimError>> {
     let mut out: Vec<Option<Result<TrimResult, TrimError>>> = vec![None; rudders_rad.len()];
     let mut order: Vec<usize> = (0..rudders_rad.len()).collect();
     order.sort_by(|&a, &b| rudders_rad[a].abs().total_cmp(&rudders_rad[b].abs()));
@@ -381,7 +433,11 @@ pub fn steady_turn_sweep(m: &Model, speed_m_s: f64, rudders_rad: &[f64]) -> Vec<
     let mut last_neg: Option<TrimResult> = None;
     for i in order {
         let d = rudders_rad[i];
-        let prev = if d >= 0.0 { last_pos.as_ref().or(last_neg.as_ref()) } else { last_neg.as_ref().or(last_pos.as_ref()) };
+        let prev = if d >= 0.0 {
+            last_pos.as_ref().or(last_neg.as_ref())
+        } else {
+            last_neg.as_ref().or(last_pos.as_ref())
+        };
         let r = trim_from(m, &steady_turn_request(speed_m_s, d), prev);
         if let Ok(ok) = &r {
             if d >= 0.0 {
@@ -393,5 +449,7 @@ pub fn steady_turn_sweep(m: &Model, speed_m_s: f64, rudders_rad: &[f64]) -> Vec<
         }
         out[i] = Some(r);
     }
-    out.into_iter().map(|r| r.expect("every angle solved")).collect()
+    out.into_iter()
+        .map(|r| r.expect("every angle solved"))
+        .collect()
 }

@@ -41,7 +41,10 @@ pub enum ChordwiseSpec {
     FlatPlate,
     /// A table of dDeltaCp/dalpha (per rad) at chord fractions x_over_c (0..1, increasing),
     /// linear between points (e.g. from a measured or CFD pressure distribution).
-    Table { x_over_c: Vec<f64>, dcp_dalpha: Vec<f64> },
+    Table {
+        x_over_c: Vec<f64>,
+        dcp_dalpha: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -198,7 +201,10 @@ impl std::fmt::Display for SpecError {
 impl std::error::Error for SpecError {}
 
 fn err(field: impl Into<String>, message: impl Into<String>) -> SpecError {
-    SpecError { field: field.into(), message: message.into() }
+    SpecError {
+        field: field.into(),
+        message: message.into(),
+    }
 }
 
 fn finite(field: &str, v: f64) -> Result<f64, SpecError> {
@@ -258,7 +264,11 @@ impl VehicleSpec {
                 "must not exceed hull.length_m (the profile is a prolate body of revolution)",
             ));
         }
-        if let ProfileSpec::Table { x_over_l, r_over_rmax } = &h.profile {
+        if let ProfileSpec::Table {
+            x_over_l,
+            r_over_rmax,
+        } = &h.profile
+        {
             if x_over_l.len() < 3 || x_over_l.len() != r_over_rmax.len() {
                 return Err(err(
                     "hull.profile",
@@ -267,7 +277,10 @@ impl VehicleSpec {
             }
             increasing("hull.profile.x_over_l", x_over_l)?;
             if x_over_l[0] != 0.0 || x_over_l[x_over_l.len() - 1] != 1.0 {
-                return Err(err("hull.profile.x_over_l", "must start at 0 (nose) and end at 1 (tail)"));
+                return Err(err(
+                    "hull.profile.x_over_l",
+                    "must start at 0 (nose) and end at 1 (tail)",
+                ));
             }
             for (i, r) in r_over_rmax.iter().enumerate() {
                 in_range(&format!("hull.profile.r_over_rmax[{i}]"), *r, 0.0, 1.0)?;
@@ -303,7 +316,11 @@ impl VehicleSpec {
             if let Some(k) = f.lift_slope_ratio {
                 in_range(&p("lift_slope_ratio"), k, 1e-3, 1.0)?;
             }
-            if let ChordwiseSpec::Table { x_over_c, dcp_dalpha } = &f.chordwise {
+            if let ChordwiseSpec::Table {
+                x_over_c,
+                dcp_dalpha,
+            } = &f.chordwise
+            {
                 if x_over_c.len() < 2 || x_over_c.len() != dcp_dalpha.len() {
                     return Err(err(
                         p("chordwise"),
@@ -320,7 +337,12 @@ impl VehicleSpec {
             }
             if let Some(c) = &f.control {
                 in_range(&p("control.chord_ratio"), c.chord_ratio, 0.01, 0.99)?;
-                in_range(&p("control.max_deflection_deg"), c.max_deflection_deg, 0.0, 90.0)?;
+                in_range(
+                    &p("control.max_deflection_deg"),
+                    c.max_deflection_deg,
+                    0.0,
+                    90.0,
+                )?;
                 finite(&p("control.elevator_gain"), c.elevator_gain)?;
                 finite(&p("control.rudder_gain"), c.rudder_gain)?;
                 finite(&p("control.aileron_gain"), c.aileron_gain)?;
@@ -354,18 +376,32 @@ impl VehicleSpec {
             positive(&p("max_thrust_n"), t.max_thrust_n)?;
             in_range(&p("share"), t.share, 0.0, 1.0)?;
             in_range(&p("vector_min_deg"), t.vector_min_deg, -180.0, 180.0)?;
-            in_range(&p("vector_max_deg"), t.vector_max_deg, t.vector_min_deg, 180.0)?;
+            in_range(
+                &p("vector_max_deg"),
+                t.vector_max_deg,
+                t.vector_min_deg,
+                180.0,
+            )?;
         }
         let ae = &self.aerodynamics;
-        non_negative("aerodynamics.hull_axial_drag_coefficient", ae.hull_axial_drag_coefficient)?;
+        non_negative(
+            "aerodynamics.hull_axial_drag_coefficient",
+            ae.hull_axial_drag_coefficient,
+        )?;
         if let Some(s) = ae.hull_drag_area_m2 {
             positive("aerodynamics.hull_drag_area_m2", s)?;
         }
-        non_negative("aerodynamics.fin_axial_drag_coefficient", ae.fin_axial_drag_coefficient)?;
+        non_negative(
+            "aerodynamics.fin_axial_drag_coefficient",
+            ae.fin_axial_drag_coefficient,
+        )?;
         if let Some(s) = ae.fin_drag_area_m2 {
             positive("aerodynamics.fin_drag_area_m2", s)?;
         }
-        non_negative("aerodynamics.crossflow_drag_coefficient", ae.crossflow_drag_coefficient)?;
+        non_negative(
+            "aerodynamics.crossflow_drag_coefficient",
+            ae.crossflow_drag_coefficient,
+        )?;
         if let Some(e) = ae.crossflow_eta {
             in_range("aerodynamics.crossflow_eta", e, 0.0, 1.0)?;
         }

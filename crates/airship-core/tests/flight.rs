@@ -16,15 +16,25 @@ fn neutral(mut s: airship_core::VehicleSpec) -> Model {
 fn neutrally_buoyant_ship_at_rest_stays_at_rest_for_an_hour() {
     let m = neutral(common::skyship_spec());
     let mut last = State::rest();
-    let st = sim::simulate(&m, &State::rest(), &InputPlan::default(), Integrator::Rk4 { step_s: 0.1 }, 3600.0, |_, s, _| {
-        last = *s;
-        true
-    })
+    let st = sim::simulate(
+        &m,
+        &State::rest(),
+        &InputPlan::default(),
+        Integrator::Rk4 { step_s: 0.1 },
+        3600.0,
+        |_, s, _| {
+            last = *s;
+            true
+        },
+    )
     .unwrap();
     assert_eq!(st.steps, 36000);
     // Equilibrium: weight m g and buoyancy rho g V cancel to floating-point rounding (one ulp of
     // 6e4 N is 7e-12 N), which can move the ship at most ~1e-8 m in an hour; 1e-6 m is the bound.
-    assert!(last.position_ned_m.norm() < 1e-6 && last.velocity_m_s.norm() < 1e-9, "{last:?}");
+    assert!(
+        last.position_ned_m.norm() < 1e-6 && last.velocity_m_s.norm() < 1e-9,
+        "{last:?}"
+    );
     assert!(last.attitude.angle() < 1e-12);
 }
 
@@ -39,22 +49,35 @@ fn pitch_pendulum_period_matches_the_mass_matrix_closed_form() {
     let i_eff = 1.0 / m.total_mass_inverse[(4, 4)];
     let period = 2.0 * std::f64::consts::PI * (i_eff / (m.mass_kg * m.g * zg)).sqrt();
     let theta0 = 1.0_f64.to_radians();
-    let s0 = State { attitude: UnitQuaternion::from_euler_angles(0.0, theta0, 0.0), ..State::rest() };
+    let s0 = State {
+        attitude: UnitQuaternion::from_euler_angles(0.0, theta0, 0.0),
+        ..State::rest()
+    };
     let mut crossings = Vec::new();
     let mut prev = (0.0, theta0);
-    sim::simulate(&m, &s0, &InputPlan::default(), Integrator::Rk4 { step_s: 0.01 }, 4.2 * period, |t, s, _| {
-        let th = s.euler().1;
-        if prev.1 > 0.0 && th <= 0.0 || prev.1 < 0.0 && th >= 0.0 {
-            crossings.push(prev.0 + (t - prev.0) * prev.1 / (prev.1 - th));
-        }
-        prev = (t, th);
-        true
-    })
+    sim::simulate(
+        &m,
+        &s0,
+        &InputPlan::default(),
+        Integrator::Rk4 { step_s: 0.01 },
+        4.2 * period,
+        |t, s, _| {
+            let th = s.euler().1;
+            if prev.1 > 0.0 && th <= 0.0 || prev.1 < 0.0 && th >= 0.0 {
+                crossings.push(prev.0 + (t - prev.0) * prev.1 / (prev.1 - th));
+            }
+            prev = (t, th);
+            true
+        },
+    )
     .unwrap();
     assert!(crossings.len() >= 8, "{crossings:?}");
     let measured = (crossings[7] - crossings[1]) / 3.0;
     // 0.5 %: the aerodynamic terms are quadratic in the tiny velocities and shift the period far less.
-    assert!((measured - period).abs() / period < 5e-3, "measured {measured} s, closed form {period} s");
+    assert!(
+        (measured - period).abs() / period < 5e-3,
+        "measured {measured} s, closed form {period} s"
+    );
 }
 
 fn vacuum() -> Model {
@@ -96,13 +119,24 @@ fn vacuum_body_conserves_energy_and_momentum() {
     let (e0, p0, l0) = energy_momentum(&m, &s0);
     let drift = |h: f64| {
         let mut last = s0;
-        sim::simulate(&m, &s0, &InputPlan::default(), Integrator::Rk4 { step_s: h }, 60.0, |_, s, _| {
-            last = *s;
-            true
-        })
+        sim::simulate(
+            &m,
+            &s0,
+            &InputPlan::default(),
+            Integrator::Rk4 { step_s: h },
+            60.0,
+            |_, s, _| {
+                last = *s;
+                true
+            },
+        )
         .unwrap();
         let (e, p, l) = energy_momentum(&m, &last);
-        (((e - e0) / e0).abs(), (p - p0).norm() / p0.norm(), (l - l0).norm() / l0.norm())
+        (
+            ((e - e0) / e0).abs(),
+            (p - p0).norm() / p0.norm(),
+            (l - l0).norm() / l0.norm(),
+        )
     };
     let (de, dp, dl) = drift(0.005);
     // RK4 at 5 ms on a body tumbling at ~0.9 rad/s for 60 s: measured drifts are ~1e-9; the bound is
@@ -121,10 +155,17 @@ fn rk4_error_shrinks_sixteen_fold_when_the_step_halves() {
     let s0 = tumbling();
     let run = |h: f64| {
         let mut last = s0;
-        sim::simulate(&m, &s0, &InputPlan::default(), Integrator::Rk4 { step_s: h }, 10.0, |_, s, _| {
-            last = *s;
-            true
-        })
+        sim::simulate(
+            &m,
+            &s0,
+            &InputPlan::default(),
+            Integrator::Rk4 { step_s: h },
+            10.0,
+            |_, s, _| {
+                last = *s;
+                true
+            },
+        )
         .unwrap();
         sim::to_vector(&last)
     };
@@ -142,7 +183,14 @@ fn adaptive_integrator_matches_rk4_in_flight() {
     let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
     let plan = InputPlan {
         base: tr.inputs,
-        signals: vec![Signal { command: sim::Command::Elevator, shape: Shape::Ramp { start_s: 1.0, end_s: 3.0, value: 0.1 } }],
+        signals: vec![Signal {
+            command: sim::Command::Elevator,
+            shape: Shape::Ramp {
+                start_s: 1.0,
+                end_s: 3.0,
+                value: 0.1,
+            },
+        }],
         ..Default::default()
     };
     let run = |i: Integrator| {
@@ -155,7 +203,11 @@ fn adaptive_integrator_matches_rk4_in_flight() {
         (sim::to_vector(&last), last)
     };
     let (a, _) = run(Integrator::Rk4 { step_s: 0.01 });
-    let (b, _) = run(Integrator::Adaptive { rtol: 1e-9, atol: 1e-9, max_step_s: 1.0 });
+    let (b, _) = run(Integrator::Adaptive {
+        rtol: 1e-9,
+        atol: 1e-9,
+        max_step_s: 1.0,
+    });
     let scale = a.abs().add_scalar(1.0);
     let rel = (a - b).component_div(&scale).abs().max();
     assert!(rel < 1e-6, "relative difference {rel}");
@@ -165,20 +217,38 @@ fn adaptive_integrator_matches_rk4_in_flight() {
 fn trim_closes_at_hover_and_in_forward_flight_and_holds_for_100_s() {
     let m = common::skyship();
     for v in [0.0, 5.0, 12.86, 25.0] {
-        let r = trim::trim(&m, &TrimRequest::level(&m, v)).unwrap_or_else(|e| panic!("{v} m/s: {e}"));
+        let r =
+            trim::trim(&m, &TrimRequest::level(&m, v)).unwrap_or_else(|e| panic!("{v} m/s: {e}"));
         assert!(r.max_residual() < 1e-8, "{v}: {:?}", r.residual);
         let air = r.state.velocity_m_s - m.wind_body(&r.state);
         assert!((air.norm() - v).abs() < 1e-12);
         let mut last = r.state;
-        sim::simulate(&m, &r.state, &InputPlan { base: r.inputs, ..Default::default() }, Integrator::Rk4 { step_s: 0.01 }, 100.0, |_, s, _| {
-            last = *s;
-            true
-        })
+        sim::simulate(
+            &m,
+            &r.state,
+            &InputPlan {
+                base: r.inputs,
+                ..Default::default()
+            },
+            Integrator::Rk4 { step_s: 0.01 },
+            100.0,
+            |_, s, _| {
+                last = *s;
+                true
+            },
+        )
         .unwrap();
         // Held for 100 s: velocity within 1e-4 m/s and attitude within 1e-4 rad of the trim.
-        assert!((last.velocity_m_s - r.state.velocity_m_s).norm() < 1e-4, "{v}: {:?}", last.velocity_m_s);
+        assert!(
+            (last.velocity_m_s - r.state.velocity_m_s).norm() < 1e-4,
+            "{v}: {:?}",
+            last.velocity_m_s
+        );
         assert!(last.omega_rad_s.norm() < 1e-5, "{v}");
-        assert!((last.attitude.inverse() * r.state.attitude).angle() < 1e-4, "{v}");
+        assert!(
+            (last.attitude.inverse() * r.state.attitude).angle() < 1e-4,
+            "{v}"
+        );
     }
 }
 
@@ -191,23 +261,41 @@ fn trim_fails_clearly_when_the_controls_cannot_hold_the_ship() {
     s.thrusters.clear();
     let m = Model::new(&s).unwrap();
     let e = trim::trim(&m, &TrimRequest::level(&m, 0.0)).unwrap_err();
-    assert!(e.to_string().contains("does not close") && e.residual > 1e-3, "{e}");
+    assert!(
+        e.to_string().contains("does not close") && e.residual > 1e-3,
+        "{e}"
+    );
     let mut req = TrimRequest::level(&m, 0.0);
-    req.free = vec![trim::TrimVar::Theta, trim::TrimVar::Phi, trim::TrimVar::Aid(trim::AidAxis::ForceZ), trim::TrimVar::Aid(trim::AidAxis::ForceX)];
+    req.free = vec![
+        trim::TrimVar::Theta,
+        trim::TrimVar::Phi,
+        trim::TrimVar::Aid(trim::AidAxis::ForceZ),
+        trim::TrimVar::Aid(trim::AidAxis::ForceX),
+    ];
     let r = trim::trim(&m, &req).unwrap();
     // The aid carries the heaviness: 500 kg x g (plus the profile's sub-kg heaviness).
     let want = -(m.mass_kg - m.displaced_air_kg()) * m.g;
-    assert!((r.inputs.external.force.z - want).abs() < 1e-6 * want.abs(), "{:?}", r.inputs.external);
+    assert!(
+        (r.inputs.external.force.z - want).abs() < 1e-6 * want.abs(),
+        "{:?}",
+        r.inputs.external
+    );
 }
 
 #[test]
 fn steady_turn_yaw_rate_is_antisymmetric_and_grows_with_rudder() {
     let m = common::skyship();
     let rudders: Vec<f64> = (-6..=6).map(|i| (5.0 * i as f64).to_radians()).collect();
-    let res: Vec<_> = trim::steady_turn_sweep(&m, 12.86, &rudders).into_iter().map(|r| r.unwrap()).collect();
+    let res: Vec<_> = trim::steady_turn_sweep(&m, 12.86, &rudders)
+        .into_iter()
+        .map(|r| r.unwrap())
+        .collect();
     let yaw: Vec<f64> = res.iter().map(|r| r.turn_rate_rad_s).collect();
     for i in 0..13 {
-        assert!((yaw[i] + yaw[12 - i]).abs() < 1e-8, "antisymmetric at {i}: {yaw:?}");
+        assert!(
+            (yaw[i] + yaw[12 - i]).abs() < 1e-8,
+            "antisymmetric at {i}: {yaw:?}"
+        );
         assert!(res[i].max_residual() < 1e-8);
     }
     // Positive rudder (trailing edge left) turns the nose left: negative yaw rate, growing with it.
@@ -226,15 +314,31 @@ fn speed_hold_returns_to_the_target_speed() {
     let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
     let plan = InputPlan {
         base: tr.inputs,
-        signals: vec![Signal { command: sim::Command::Rudder, shape: Shape::Step { start_s: 1.0, value: 0.1 } }],
-        speed_hold: Some(SpeedHold { target_m_s: 12.86, gain_n_per_m_s: 3000.0 }),
+        signals: vec![Signal {
+            command: sim::Command::Rudder,
+            shape: Shape::Step {
+                start_s: 1.0,
+                value: 0.1,
+            },
+        }],
+        speed_hold: Some(SpeedHold {
+            target_m_s: 12.86,
+            gain_n_per_m_s: 3000.0,
+        }),
         ..Default::default()
     };
     let mut last = tr.state;
-    sim::simulate(&m, &tr.state, &plan, Integrator::Rk4 { step_s: 0.02 }, 200.0, |_, s, _| {
-        last = *s;
-        true
-    })
+    sim::simulate(
+        &m,
+        &tr.state,
+        &plan,
+        Integrator::Rk4 { step_s: 0.02 },
+        200.0,
+        |_, s, _| {
+            last = *s;
+            true
+        },
+    )
     .unwrap();
     let v = (last.velocity_m_s - m.wind_body(&last)).norm();
     // A proportional hold leaves an offset: extra turn drag D over the gain (a few kN / 3000 N/(m/s)).
@@ -244,13 +348,35 @@ fn speed_hold_returns_to_the_target_speed() {
 
 #[test]
 fn schedules_and_signals_shape_the_inputs() {
-    let sch = sim::Schedule { time_s: vec![0.0, 10.0], columns: vec![(sim::Command::Elevator, vec![0.0, 1.0])] };
-    let plan = InputPlan { schedule: Some(sch), ..Default::default() };
+    let sch = sim::Schedule {
+        time_s: vec![0.0, 10.0],
+        columns: vec![(sim::Command::Elevator, vec![0.0, 1.0])],
+    };
+    let plan = InputPlan {
+        schedule: Some(sch),
+        ..Default::default()
+    };
     let m = common::ellipsoid();
     assert!((plan.at(&m, 2.5, &State::rest()).elevator_rad - 0.25).abs() < 1e-15);
     assert_eq!(plan.at(&m, 20.0, &State::rest()).elevator_rad, 1.0);
-    let d = Shape::Doublet { start_s: 1.0, half_period_s: 2.0, amplitude: 0.1 };
-    assert_eq!((d.value(0.5), d.value(1.5), d.value(3.5), d.value(5.5)), (0.0, 0.1, -0.1, 0.0));
-    let s = Shape::SineSweep { start_s: 0.0, end_s: 10.0, f0_hz: 0.1, f1_hz: 0.1, amplitude: 2.0 };
-    assert!((s.value(2.5) - 2.0).abs() < 1e-12, "quarter period of 0.1 Hz");
+    let d = Shape::Doublet {
+        start_s: 1.0,
+        half_period_s: 2.0,
+        amplitude: 0.1,
+    };
+    assert_eq!(
+        (d.value(0.5), d.value(1.5), d.value(3.5), d.value(5.5)),
+        (0.0, 0.1, -0.1, 0.0)
+    );
+    let s = Shape::SineSweep {
+        start_s: 0.0,
+        end_s: 10.0,
+        f0_hz: 0.1,
+        f1_hz: 0.1,
+        amplitude: 2.0,
+    };
+    assert!(
+        (s.value(2.5) - 2.0).abs() < 1e-12,
+        "quarter period of 0.1 Hz"
+    );
 }

@@ -19,7 +19,10 @@ fn csv_rows(text: &str) -> Vec<Vec<f64>> {
 }
 
 fn air(v: [f64; 3], w: [f64; 3]) -> AirMotion {
-    AirMotion { v_air: Vector3::from(v), omega: Vector3::from(w) }
+    AirMotion {
+        v_air: Vector3::from(v),
+        omega: Vector3::from(w),
+    }
 }
 
 // ---------------------------------------------------------------- Lamb, Eq. (8)
@@ -30,9 +33,27 @@ fn lamb_factors_match_the_closed_form_table() {
     // L/D 2..5 agrees). Tolerance 1e-5: the table is rounded to 5 decimals.
     for r in csv_rows(include_str!("../data/lamb_check_values.csv")) {
         let k = factors::lamb(r[0]);
-        assert!((k.k1 - r[1]).abs() < 1e-5, "k1 at {}: {} vs {}", r[0], k.k1, r[1]);
-        assert!((k.k2 - r[2]).abs() < 1e-5, "k2 at {}: {} vs {}", r[0], k.k2, r[2]);
-        assert!((k.k_prime - r[3]).abs() < 1e-5, "k' at {}: {} vs {}", r[0], k.k_prime, r[3]);
+        assert!(
+            (k.k1 - r[1]).abs() < 1e-5,
+            "k1 at {}: {} vs {}",
+            r[0],
+            k.k1,
+            r[1]
+        );
+        assert!(
+            (k.k2 - r[2]).abs() < 1e-5,
+            "k2 at {}: {} vs {}",
+            r[0],
+            k.k2,
+            r[2]
+        );
+        assert!(
+            (k.k_prime - r[3]).abs() < 1e-5,
+            "k' at {}: {} vs {}",
+            r[0],
+            k.k_prime,
+            r[3]
+        );
     }
 }
 
@@ -46,9 +67,23 @@ fn ellipsoid_hull_added_mass_is_k_times_displaced_air() {
     let k = factors::lamb(4.0);
     let i_air = rho * v * (a * a + b * b) / 5.0;
     let d = m.added_mass_hull.diagonal();
-    let want = [k.k1 * rho * v, k.k2 * rho * v, k.k2 * rho * v, 0.0, k.k_prime * i_air, k.k_prime * i_air];
+    let want = [
+        k.k1 * rho * v,
+        k.k2 * rho * v,
+        k.k2 * rho * v,
+        0.0,
+        k.k_prime * i_air,
+        k.k_prime * i_air,
+    ];
     for i in 0..6 {
-        assert!((d[i] - want[i]).abs() <= 1e-9 * want[i].abs().max(1.0), "m{}{}: {} vs {}", i + 1, i + 1, d[i], want[i]);
+        assert!(
+            (d[i] - want[i]).abs() <= 1e-9 * want[i].abs().max(1.0),
+            "m{}{}: {} vs {}",
+            i + 1,
+            i + 1,
+            d[i],
+            want[i]
+        );
     }
     // No fins, so the total is the hull's, and it has no off-diagonal terms.
     assert_eq!(m.added_mass, m.added_mass_hull);
@@ -86,7 +121,10 @@ fn rect_fin(name: &str, roll: f64, le: f64, chord: f64, span: f64) -> FinSpec {
 /// The ellipsoid vehicle with four rectangular unswept fins at the given roll angles.
 fn finned_ellipsoid(rolls: [f64; 4], eta: Option<f64>) -> Model {
     let mut s = common::ellipsoid_spec();
-    s.fins = rolls.iter().map(|&r| rect_fin("f", r, 15.0, 3.0, 2.0)).collect();
+    s.fins = rolls
+        .iter()
+        .map(|&r| rect_fin("f", r, 15.0, 3.0, 2.0))
+        .collect();
     s.aerodynamics.fin_added_mass_efficiency = eta;
     Model::new(&s).unwrap()
 }
@@ -108,7 +146,10 @@ fn cruciform_fin_added_mass_matches_eq9_strip_integral() {
     let tol = 1e-9;
     assert!((f[(1, 1)] - sec * 3.0).abs() / (sec * 3.0) < tol);
     assert!((f[(2, 2)] - sec * 3.0).abs() / (sec * 3.0) < tol);
-    assert!((f[(2, 4)] + sec * int_x).abs() / (sec * int_x).abs() < tol, "m35");
+    assert!(
+        (f[(2, 4)] + sec * int_x).abs() / (sec * int_x).abs() < tol,
+        "m35"
+    );
     assert!((f[(4, 4)] - sec * int_x2).abs() / (sec * int_x2) < tol);
     assert!((f[(5, 5)] - sec * int_x2).abs() / (sec * int_x2) < tol);
     let m44 = 2.0 * factors::k44(r / b) * rho * b.powi(4) / PI * 3.0;
@@ -135,7 +176,11 @@ fn x_tail_has_the_same_transverse_added_mass_as_plus_tail() {
 fn added_mass_matrices_are_symmetric_positive_definite() {
     for m in [common::skyship(), common::lotte(), common::ellipsoid()] {
         let a = m.added_mass;
-        assert!((a - a.transpose()).norm() < 1e-9 * a.norm(), "{} not symmetric", m.spec.name);
+        assert!(
+            (a - a.transpose()).norm() < 1e-9 * a.norm(),
+            "{} not symmetric",
+            m.spec.name
+        );
         // m44 of a bare hull is 0 (Eq. 8): check M + M_A (what the EOM inverts) is PD, and M_A is PSD.
         let ev = a.symmetric_eigen().eigenvalues;
         assert!(ev.min() >= -1e-9 * a.norm(), "{}: {ev}", m.spec.name);
@@ -164,7 +209,11 @@ fn fin_added_mass_uses_the_plate_efficiency() {
 fn munk_moment_sign_magnitude_and_axial_limit() {
     let m = common::skyship();
     let b = Blocks::of(&m.added_mass);
-    let (m11, m33, m22) = (m.added_mass[(0, 0)], m.added_mass[(2, 2)], m.added_mass[(1, 1)]);
+    let (m11, m33, m22) = (
+        m.added_mass[(0, 0)],
+        m.added_mass[(2, 2)],
+        m.added_mass[(1, 1)],
+    );
     let (u, w, v) = (20.0, 1.5, -1.0);
     // Pitch plane: M_y = (m33 - m11) u w, nose-up for w > 0 (destabilising).
     let t = added_mass::coupling(&b, &air([u, 0.0, w], [0.0; 3]));
@@ -189,7 +238,10 @@ fn added_mass_coupling_does_no_work() {
     let a = air([12.0, -2.0, 3.0], [0.05, -0.1, 0.2]);
     let t = added_mass::coupling(&b, &a);
     let p = t.force.dot(&a.v_air) + t.moment.dot(&a.omega);
-    assert!(p.abs() < 1e-9 * (t.force.norm() * 12.0 + t.moment.norm()), "power {p}");
+    assert!(
+        p.abs() < 1e-9 * (t.force.norm() * 12.0 + t.moment.norm()),
+        "power {p}"
+    );
 }
 
 // ---------------------------------------------------------------- Viscous crossflow, Eqs. (11)-(15)
@@ -198,7 +250,10 @@ fn added_mass_coupling_does_no_work() {
 fn crossflow_grows_like_sin_squared_at_large_angle() {
     let m = common::skyship();
     let v = 10.0;
-    let at = |g: f64| m.crossflow.parts(1.225, &air([v * g.cos(), 0.0, v * g.sin()], [0.0; 3]));
+    let at = |g: f64| {
+        m.crossflow
+            .parts(1.225, &air([v * g.cos(), 0.0, v * g.sin()], [0.0; 3]))
+    };
     let (_, ref90) = at(PI / 2.0);
     for deg in [30.0_f64, 50.0, 70.0, 85.0] {
         let g = deg.to_radians();
@@ -249,7 +304,11 @@ fn rectangular_fin_planform_integral_has_closed_form() {
     let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), &h.hull);
     let (r, b) = (g.s_root_m, g.s_tip_m);
     let want = 2.0 * PI * 3.0 * (b - r * r / b);
-    assert!((g.int_0 - want).abs() / want < 1e-9, "{} vs {want}", g.int_0);
+    assert!(
+        (g.int_0 - want).abs() / want < 1e-9,
+        "{} vs {want}",
+        g.int_0
+    );
     assert!((g.section_lift_slope - 2.0 * PI).abs() < 1e-12);
     // The flat plate's centre of pressure is at the quarter chord: int x / int 0 = x(c/4).
     let xqc = h.hull.x_of(15.0 + 0.75);
@@ -257,7 +316,9 @@ fn rectangular_fin_planform_integral_has_closed_form() {
 }
 
 fn fins_only(m: &Model, a: AirMotion) -> airship_core::Wrench {
-    m.fins.iter().fold(airship_core::Wrench::ZERO, |acc, f| acc + f.aero.normal_force(&f.aero.flow(1.225, &a)))
+    m.fins.iter().fold(airship_core::Wrench::ZERO, |acc, f| {
+        acc + f.aero.normal_force(&f.aero.flow(1.225, &a))
+    })
 }
 
 #[test]
@@ -285,7 +346,10 @@ fn fin_force_saturates_at_stall() {
     let f = &m.fins[1]; // starboard
     let at = |deg: f64| {
         let a = deg.to_radians();
-        f.aero.normal_force(&f.aero.flow(1.225, &air([10.0 * a.cos(), 0.0, 10.0 * a.sin()], [0.0; 3])))
+        f.aero.normal_force(
+            &f.aero
+                .flow(1.225, &air([10.0 * a.cos(), 0.0, 10.0 * a.sin()], [0.0; 3])),
+        )
     };
     let stall = 25.0_f64;
     // Below stall: linear in alpha_F at fixed q0 (alpha = atan(v_n/u) equals the incidence here).
@@ -317,7 +381,12 @@ fn eq22_kernel_is_the_biot_savart_field_of_a_horseshoe_element() {
     // Starboard fin (Phi = 90 deg): e_s = +y, n = (0, 0, -1), so the lift direction -n is +z.
     let (s, ds) = (3.0, 1e-3);
     let far = 1e7;
-    for (xf, xp) in [(-10.0, -4.0), (-10.0, -10.0), (-10.0, -16.0), (-10.0, -40.0)] {
+    for (xf, xp) in [
+        (-10.0, -4.0),
+        (-10.0, -10.0),
+        (-10.0, -16.0),
+        (-10.0, -40.0),
+    ] {
         let p = Vector3::new(xp, 0.0, 0.0);
         let a = Vector3::new(xf, s + ds, 0.0);
         let b = Vector3::new(xf, s, 0.0);
@@ -327,7 +396,13 @@ fn eq22_kernel_is_the_biot_savart_field_of_a_horseshoe_element() {
         let k = 2.0 * downwash_element(xf - xp, s + 0.5 * ds) * ds;
         // Lift direction -n = +z for this fin.
         assert!(v.x.abs() < 1e-6 * k && v.y.abs() < 1e-6 * k);
-        assert!((v.z - k).abs() < 1e-4 * k, "x_F - x = {}: {} vs {}", xf - xp, v.z, k);
+        assert!(
+            (v.z - k).abs() < 1e-4 * k,
+            "x_F - x = {}: {} vs {}",
+            xf - xp,
+            v.z,
+            k
+        );
     }
 }
 
@@ -346,7 +421,13 @@ fn fin_downwash_adds_to_the_fin_normal_force() {
     assert!(fin < 0.0 && hull < 0.0 && hull.abs() < fin.abs());
     let a0 = air([20.0, 0.0, 0.0], [0.0; 3]);
     for f in &m.fins {
-        assert_eq!(f.downwash.eval(&f.aero, &f.aero.flow(1.225, &a0)).force.norm(), 0.0);
+        assert_eq!(
+            f.downwash
+                .eval(&f.aero, &f.aero.flow(1.225, &a0))
+                .force
+                .norm(),
+            0.0
+        );
     }
 }
 
@@ -363,25 +444,56 @@ fn flap_tau_and_moment_ratio_match_thin_airfoil_theory() {
         let dcl = 2.0 * (PI - th + th.sin());
         let dcm = -(2.0 * th.sin() - (2.0 * th).sin()) / 4.0;
         assert!((factors::flap_dcm_dcl(cf) - dcm / dcl).abs() < 1e-12);
-        assert!(factors::flap_dcm_dcl(cf) < 0.0, "a flap's lift acts aft of the quarter chord");
+        assert!(
+            factors::flap_dcm_dcl(cf) < 0.0,
+            "a flap's lift acts aft of the quarter chord"
+        );
         // tau is dCl/ddelta over 2 pi.
         assert!((factors::flap_tau(cf) - dcl / (2.0 * PI)).abs() < 1e-12);
     }
     // Whole-chord "flap" is a rotated plate: tau = 1, lift at the quarter chord.
-    assert!((factors::flap_tau(0.99999) - 1.0).abs() < 1e-3 && factors::flap_dcm_dcl(0.99999).abs() < 1e-3);
+    assert!(
+        (factors::flap_tau(0.99999) - 1.0).abs() < 1e-3
+            && factors::flap_dcm_dcl(0.99999).abs() < 1e-3
+    );
 }
 
 #[test]
 fn positive_elevator_pitches_nose_down_and_positive_rudder_yaws_nose_left() {
     let m = common::skyship();
-    let s = State { velocity_m_s: Vector3::new(12.86, 0.0, 0.0), ..State::rest() };
+    let s = State {
+        velocity_m_s: Vector3::new(12.86, 0.0, 0.0),
+        ..State::rest()
+    };
     let base = m.terms(&s, &Inputs::default()).control_surfaces;
     assert_eq!(base.force.norm(), 0.0);
-    let e = m.terms(&s, &Inputs { elevator_rad: 0.1, ..Default::default() }).control_surfaces;
-    assert!(e.moment.y < 0.0 && e.force.z < 0.0, "tail pushed up, nose down");
+    let e = m
+        .terms(
+            &s,
+            &Inputs {
+                elevator_rad: 0.1,
+                ..Default::default()
+            },
+        )
+        .control_surfaces;
+    assert!(
+        e.moment.y < 0.0 && e.force.z < 0.0,
+        "tail pushed up, nose down"
+    );
     assert!(e.force.x < 0.0, "flap drag");
-    let r = m.terms(&s, &Inputs { rudder_rad: 0.1, ..Default::default() }).control_surfaces;
-    assert!(r.moment.z < 0.0 && r.force.y > 0.0, "trailing edge left pushes the tail right");
+    let r = m
+        .terms(
+            &s,
+            &Inputs {
+                rudder_rad: 0.1,
+                ..Default::default()
+            },
+        )
+        .control_surfaces;
+    assert!(
+        r.moment.z < 0.0 && r.force.y > 0.0,
+        "trailing edge left pushes the tail right"
+    );
     assert!(r.moment.y.abs() < 1e-9 * r.moment.z.abs());
 }
 
@@ -396,11 +508,22 @@ fn flap_lift_is_eq24() {
     let w = flap.eval(1.225, &flow, d);
     let cla = f.aero.lift_slope_ratio * 2.0 * PI;
     let tau = factors::flap_tau(0.4);
-    let want = 0.5 * 1.225 * 100.0 * f.aero.geom.area_m2 * cla * tau * flap.eta_d.at(d) * flap.k3d * d;
+    let want =
+        0.5 * 1.225 * 100.0 * f.aero.geom.area_m2 * cla * tau * flap.eta_d.at(d) * flap.k3d * d;
     assert!((w.force.dot(&f.aero.geom.normal) - want).abs() < 1e-9 * want);
-    assert!((flap.eta_d.at(d) - 1.0).abs() < 0.01, "Roskam eta_d is 1 below 10 deg");
+    assert!(
+        (flap.eta_d.at(d) - 1.0).abs() < 0.01,
+        "Roskam eta_d is 1 below 10 deg"
+    );
     // Deflection limit.
-    assert!((flap.deflection(&airship_core::terms::control_surface::SurfaceCommands { elevator: 1.0, ..Default::default() }) - 30f64.to_radians()).abs() < 1e-12);
+    assert!(
+        (flap.deflection(&airship_core::terms::control_surface::SurfaceCommands {
+            elevator: 1.0,
+            ..Default::default()
+        }) - 30f64.to_radians())
+        .abs()
+            < 1e-12
+    );
 }
 
 // ---------------------------------------------------------------- Whole model properties
@@ -416,7 +539,11 @@ fn neutral_skyship() -> Model {
 fn neutrally_buoyant_ship_at_rest_in_still_air_has_zero_derivative() {
     let m = neutral_skyship();
     let d = m.derivative(&State::rest(), &Inputs::default());
-    assert!(d.velocity.norm() < 1e-12 && d.omega.norm() < 1e-12, "{:?}", d);
+    assert!(
+        d.velocity.norm() < 1e-12 && d.omega.norm() < 1e-12,
+        "{:?}",
+        d
+    );
     assert!(d.position.norm() == 0.0 && d.attitude.norm() == 0.0);
 }
 
@@ -433,7 +560,14 @@ fn moving_with_a_steady_wind_feels_no_aerodynamics() {
         ..State::rest()
     };
     let t = m.terms(&st, &Inputs::default());
-    for w in [t.hull_viscous, t.fin_normal, t.fin_downwash_on_hull, t.axial_drag_hull, t.axial_drag_fins, t.added_mass_coupling] {
+    for w in [
+        t.hull_viscous,
+        t.fin_normal,
+        t.fin_downwash_on_hull,
+        t.axial_drag_hull,
+        t.axial_drag_fins,
+        t.added_mass_coupling,
+    ] {
         assert!(w.force.norm() < 1e-9 && w.moment.norm() < 1e-9);
     }
 }
@@ -441,17 +575,54 @@ fn moving_with_a_steady_wind_feels_no_aerodynamics() {
 #[test]
 fn symmetric_vehicle_in_symmetric_flight_has_no_lateral_force() {
     let m = common::skyship();
-    let s = State { velocity_m_s: Vector3::new(20.0, 0.0, 1.2), omega_rad_s: Vector3::new(0.0, 0.02, 0.0), ..State::rest() };
-    let t = m.terms(&s, &Inputs { elevator_rad: 0.1, thrust_n: 3000.0, ..Default::default() }).total();
-    assert!(t.force.y.abs() < 1e-9 && t.moment.x.abs() < 1e-9 && t.moment.z.abs() < 1e-6, "{t:?}");
+    let s = State {
+        velocity_m_s: Vector3::new(20.0, 0.0, 1.2),
+        omega_rad_s: Vector3::new(0.0, 0.02, 0.0),
+        ..State::rest()
+    };
+    let t = m
+        .terms(
+            &s,
+            &Inputs {
+                elevator_rad: 0.1,
+                thrust_n: 3000.0,
+                ..Default::default()
+            },
+        )
+        .total();
+    assert!(
+        t.force.y.abs() < 1e-9 && t.moment.x.abs() < 1e-9 && t.moment.z.abs() < 1e-6,
+        "{t:?}"
+    );
 }
 
 #[test]
 fn every_term_is_finite_at_hover_and_in_reverse_flight() {
     let m = common::skyship();
-    for v in [[0.0, 0.0, 0.0], [-10.0, 0.0, 0.0], [0.0, 3.0, -2.0], [-5.0, 1.0, 4.0], [1e-12, 0.0, 0.0]] {
-        let s = State { velocity_m_s: Vector3::from(v), omega_rad_s: Vector3::new(0.01, -0.02, 0.03), ..State::rest() };
-        for (name, w) in m.terms(&s, &Inputs { elevator_rad: 0.2, rudder_rad: -0.3, thrust_n: 2000.0, ..Default::default() }).named() {
+    for v in [
+        [0.0, 0.0, 0.0],
+        [-10.0, 0.0, 0.0],
+        [0.0, 3.0, -2.0],
+        [-5.0, 1.0, 4.0],
+        [1e-12, 0.0, 0.0],
+    ] {
+        let s = State {
+            velocity_m_s: Vector3::from(v),
+            omega_rad_s: Vector3::new(0.01, -0.02, 0.03),
+            ..State::rest()
+        };
+        for (name, w) in m
+            .terms(
+                &s,
+                &Inputs {
+                    elevator_rad: 0.2,
+                    rudder_rad: -0.3,
+                    thrust_n: 2000.0,
+                    ..Default::default()
+                },
+            )
+            .named()
+        {
             assert!(w.is_finite(), "{name} at {v:?}");
         }
     }

@@ -1,1 +1,2 @@
+pub mod flight;
 pub mod model;

@@ -87,21 +87,45 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         );
         s += &format!(
             "mass     {:.1} kg (displaced air {:.1} kg, heaviness {:+.1} kg), CG {:?} m\n",
-            m.mass_kg, m.displaced_air_kg(), m.mass_kg - m.displaced_air_kg(), m.cg_m.as_slice()
+            m.mass_kg,
+            m.displaced_air_kg(),
+            m.mass_kg - m.displaced_air_kg(),
+            m.cg_m.as_slice()
         );
-        s += &format!("         inertia about the CV (kg m^2):\n{}", matrix_text(&j, "           "));
+        s += &format!(
+            "         inertia about the CV (kg m^2):\n{}",
+            matrix_text(&j, "           ")
+        );
         for f in &m.fins {
             let g = &f.aero.geom;
             s += &format!(
                 "fin      {:10} roll {:6.1} deg, area {:.3} m^2, AR_eff {:.3}, CLa/Cla {:.4}{}\n",
-                g.name, g.roll_angle_rad.to_degrees(), g.area_m2, g.effective_aspect_ratio, f.aero.lift_slope_ratio,
-                f.flap.as_ref().map(|fl| format!(", flap tau {:.3} k3D {:.3}", fl.tau, fl.k3d)).unwrap_or_default()
+                g.name,
+                g.roll_angle_rad.to_degrees(),
+                g.area_m2,
+                g.effective_aspect_ratio,
+                f.aero.lift_slope_ratio,
+                f.flap
+                    .as_ref()
+                    .map(|fl| format!(", flap tau {:.3} k3D {:.3}", fl.tau, fl.k3d))
+                    .unwrap_or_default()
             );
         }
         for t in &m.thrusters {
-            s += &format!("thruster {:10} at {:?} m, max {:.0} N, share {}\n", t.name, t.position_m.as_slice(), t.max_thrust_n, t.share);
+            s += &format!(
+                "thruster {:10} at {:?} m, max {:.0} N, share {}\n",
+                t.name,
+                t.position_m.as_slice(),
+                t.max_thrust_n,
+                t.share
+            );
         }
-        s += &format!("air      density {} kg/m^3, g {} m/s^2, wind {:?} m/s (NED)\n", m.rho, m.g, m.wind_ned.as_slice());
+        s += &format!(
+            "air      density {} kg/m^3, g {} m/s^2, wind {:?} m/s (NED)\n",
+            m.rho,
+            m.g,
+            m.wind_ned.as_slice()
+        );
         s
     });
     Ok(())
@@ -132,10 +156,21 @@ fn wrench_json(w: &Wrench) -> Value {
 
 /// Air-relative body velocity for speed, alpha, beta (rad).
 pub fn velocity(speed: f64, alpha: f64, beta: f64) -> Vector3<f64> {
-    Vector3::new(speed * alpha.cos() * beta.cos(), speed * beta.sin(), speed * alpha.sin() * beta.cos())
+    Vector3::new(
+        speed * alpha.cos() * beta.cos(),
+        speed * beta.sin(),
+        speed * alpha.sin() * beta.cos(),
+    )
 }
 
-pub fn forces(m: &Model, speed: f64, alpha_deg: f64, beta_deg: f64, inputs: &Inputs, as_json: bool) -> Result<(), InputError> {
+pub fn forces(
+    m: &Model,
+    speed: f64,
+    alpha_deg: f64,
+    beta_deg: f64,
+    inputs: &Inputs,
+    as_json: bool,
+) -> Result<(), InputError> {
     let s = State {
         velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians()) + m.wind_ned,
         ..State::rest()
@@ -183,7 +218,10 @@ pub fn forces(m: &Model, speed: f64, alpha_deg: f64, beta_deg: f64, inputs: &Inp
 /// C_N (positive for a force opposing +w, i.e. "up" at positive alpha) and C_m (nose-up positive)
 /// on volume^(2/3) and volume^(1/3), about the CV.
 pub fn aero_coefficients(m: &Model, speed: f64, alpha: f64, with_fins: bool) -> (f64, f64) {
-    let s = State { velocity_m_s: velocity(speed, alpha, 0.0) + m.wind_ned, ..State::rest() };
+    let s = State {
+        velocity_m_s: velocity(speed, alpha, 0.0) + m.wind_ned,
+        ..State::rest()
+    };
     let t = m.terms(&s, &Inputs::default());
     let mut w = t.added_mass_coupling + t.hull_viscous;
     if with_fins {
@@ -194,12 +232,17 @@ pub fn aero_coefficients(m: &Model, speed: f64, alpha: f64, with_fins: bool) -> 
     if q == 0.0 {
         return (0.0, 0.0);
     }
-    (-w.force.z / (q * a), w.moment.y / (q * a * m.reference_length_m()))
+    (
+        -w.force.z / (q * a),
+        w.moment.y / (q * a * m.reference_length_m()),
+    )
 }
 
 pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<(), InputError> {
     if speed <= 0.0 {
-        return Err(InputError("--speed must be greater than zero for coefficients".into()));
+        return Err(InputError(
+            "--speed must be greater than zero for coefficients".into(),
+        ));
     }
     let mut rows = Vec::new();
     for &a in alphas_deg {
@@ -222,7 +265,10 @@ pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<
             m.reference_area_m2(), m.reference_length_m(), "alpha", "CN hull", "Cm hull", "CN hull+fin", "Cm hull+fin"
         );
         for r in &rows {
-            s += &format!("{:8.2} {:10.5} {:10.5} {:12.5} {:12.5}\n", r.0, r.1, r.2, r.3, r.4);
+            s += &format!(
+                "{:8.2} {:10.5} {:10.5} {:12.5} {:12.5}\n",
+                r.0, r.1, r.2, r.3, r.4
+            );
         }
         s
     });

@@ -55,7 +55,9 @@ pub fn fin_matrix(
             .unwrap_or_else(|| factors::plate_added_mass_efficiency(fin.added_mass_plate_aspect()));
         let n = fin.normal;
         for (station, w) in quad::points(fin.station_start_m, fin.station_end_m, 200) {
-            let Some(b) = fin.local_semispan(station) else { continue };
+            let Some(b) = fin.local_semispan(station) else {
+                continue;
+            };
             let r = fin.s_root_m;
             let x = hull.x_of(station);
             let a = Vector6::new(0.0, n.y, n.z, 0.0, -n.z * x, n.y * x);
@@ -94,7 +96,10 @@ pub fn coupling(b: &Blocks, air: &AirMotion) -> Wrench {
     let (v, w) = (&air.v_air, &air.omega);
     let p = b.m11 * v + b.m12 * w;
     let h = b.m21 * v + b.m22 * w;
-    Wrench { force: -w.cross(&p), moment: -v.cross(&p) - w.cross(&h) }
+    Wrench {
+        force: -w.cross(&p),
+        moment: -v.cross(&p) - w.cross(&h),
+    }
 }
 
 /// In a steady wind the air-relative acceleration is vdot + w x v_wind (v_wind in body axes), so
@@ -102,5 +107,8 @@ pub fn coupling(b: &Blocks, air: &AirMotion) -> Wrench {
 #[inline]
 pub fn steady_wind(b: &Blocks, omega: &Vector3<f64>, wind_body: &Vector3<f64>) -> Wrench {
     let a = omega.cross(wind_body);
-    Wrench { force: -(b.m11 * a), moment: -(b.m21 * a) }
+    Wrench {
+        force: -(b.m11 * a),
+        moment: -(b.m21 * a),
+    }
 }

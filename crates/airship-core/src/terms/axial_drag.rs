@@ -17,7 +17,10 @@ pub fn axial_drag(rho: f64, cd_area_m2: f64, u: f64) -> f64 {
 /// Hull axial drag, acting along the centreline (no moment about the CV).
 #[inline]
 pub fn hull(rho: f64, cd_area_m2: f64, u: f64) -> Wrench {
-    Wrench { force: Vector3::new(axial_drag(rho, cd_area_m2, u), 0.0, 0.0), moment: Vector3::zeros() }
+    Wrench {
+        force: Vector3::new(axial_drag(rho, cd_area_m2, u), 0.0, 0.0),
+        moment: Vector3::zeros(),
+    }
 }
 
 #[cfg(test)]

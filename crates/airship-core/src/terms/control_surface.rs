@@ -39,7 +39,9 @@ impl Flap {
     /// Deflection (rad) for the commands, clamped to the limit.
     #[inline]
     pub fn deflection(&self, c: &SurfaceCommands) -> f64 {
-        let d = self.gains.elevator * c.elevator + self.gains.rudder * c.rudder + self.gains.aileron * c.aileron;
+        let d = self.gains.elevator * c.elevator
+            + self.gains.rudder * c.rudder
+            + self.gains.aileron * c.aileron;
         d.clamp(-self.max_deflection_rad, self.max_deflection_rad)
     }
 
@@ -48,7 +50,10 @@ impl Flap {
         let dcl = self.cl_delta * self.eta_d.at(delta) * delta;
         let s = delta.sin();
         let dcd = self.cd_factor * s * s;
-        let lift = Wrench::at((f.q0 * self.area_m2 * dcl) * self.normal, &self.center_of_pressure_m);
+        let lift = Wrench::at(
+            (f.q0 * self.area_m2 * dcl) * self.normal,
+            &self.center_of_pressure_m,
+        );
         let drag_x = -0.5 * rho * f.speed * f.u * self.area_m2 * dcd;
         lift + Wrench::at(Vector3::new(drag_x, 0.0, 0.0), &self.center_of_pressure_m)
     }

@@ -31,12 +31,18 @@ impl DownwashGeometry {
             ih -= w * g * ds;
             ihx -= w * g * (ds * x - hull.area(eps));
         }
-        DownwashGeometry { int_h_m2: ih, int_hx_m3: ihx }
+        DownwashGeometry {
+            int_h_m2: ih,
+            int_hx_m3: ihx,
+        }
     }
 
     #[inline]
     pub fn eval(&self, fin: &FinAero, f: &FinFlow) -> Wrench {
         let c = -2.0 * f.q0 * fin.lift_slope_ratio * f.alpha;
-        Wrench { force: (c * self.int_h_m2) * fin.geom.normal, moment: (c * self.int_hx_m3) * fin.geom.span_dir }
+        Wrench {
+            force: (c * self.int_h_m2) * fin.geom.normal,
+            moment: (c * self.int_hx_m3) * fin.geom.span_dir,
+        }
     }
 }

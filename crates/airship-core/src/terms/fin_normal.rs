@@ -43,7 +43,13 @@ impl FinAero {
         let v_n = vl.dot(&self.geom.normal);
         let speed2 = u * u + v_n * v_n;
         let alpha = v_n.atan2(u.abs()).clamp(-self.stall_rad, self.stall_rad);
-        FinFlow { u, v_n, speed: speed2.sqrt(), q0: 0.5 * rho * speed2, alpha }
+        FinFlow {
+            u,
+            v_n,
+            speed: speed2.sqrt(),
+            q0: 0.5 * rho * speed2,
+            alpha,
+        }
     }
 
     /// Eqs. (19)-(20): the normal force and its rolling, pitching and yawing moments.

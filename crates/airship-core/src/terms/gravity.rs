@@ -16,7 +16,10 @@ pub fn gravity(mass_kg: f64, g: f64, cg: &Vector3<f64>, down: &Vector3<f64>) -> 
 /// r_v = 0 because the body frame sits at the CV.
 #[inline]
 pub fn buoyancy(rho: f64, g: f64, volume_m3: f64, down: &Vector3<f64>) -> Wrench {
-    Wrench { force: -rho * g * volume_m3 * down, moment: Vector3::zeros() }
+    Wrench {
+        force: -rho * g * volume_m3 * down,
+        moment: Vector3::zeros(),
+    }
 }
 
 #[cfg(test)]
@@ -32,7 +35,12 @@ mod tests {
     #[test]
     fn buoyancy_is_rho_g_v_upwards_at_any_attitude() {
         // Closed form: |F| = rho g V, directed against gravity, whatever the attitude.
-        for &(r, p, y) in &[(0.0, 0.0, 0.0), (0.3, -0.7, 2.0), (3.0, 1.2, -1.0), (-1.5, 0.1, 0.4)] {
+        for &(r, p, y) in &[
+            (0.0, 0.0, 0.0),
+            (0.3, -0.7, 2.0),
+            (3.0, 1.2, -1.0),
+            (-1.5, 0.1, 0.4),
+        ] {
             let d = down_of(r, p, y);
             let b = buoyancy(1.225, 9.81, 5000.0, &d);
             assert!((b.force.norm() - 1.225 * 9.81 * 5000.0).abs() < 1e-8);

@@ -28,18 +28,35 @@ mod tests {
     fn centripetal_force_of_offset_cg() {
         // Spinning about z at rate r with the CG at x = a: the CG needs the centripetal force
         // m r^2 a towards the axis, so the inertial (d'Alembert) force is +m r^2 a along +x.
-        let t = inertial(10.0, &Vector3::new(2.0, 0.0, 0.0), &Matrix3::identity(), &Vector3::zeros(),
-            &Vector3::new(0.0, 0.0, 3.0));
+        let t = inertial(
+            10.0,
+            &Vector3::new(2.0, 0.0, 0.0),
+            &Matrix3::identity(),
+            &Vector3::zeros(),
+            &Vector3::new(0.0, 0.0, 3.0),
+        );
         assert!((t.force.x - 10.0 * 9.0 * 2.0).abs() < 1e-12);
     }
 
     #[test]
     fn gyroscopic_moment_vanishes_about_a_principal_axis() {
         let j = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
-        let t = inertial(1.0, &Vector3::zeros(), &j, &Vector3::zeros(), &Vector3::new(0.0, 0.7, 0.0));
+        let t = inertial(
+            1.0,
+            &Vector3::zeros(),
+            &j,
+            &Vector3::zeros(),
+            &Vector3::new(0.0, 0.7, 0.0),
+        );
         assert!(t.moment.norm() < 1e-15);
         // Off-axis: -w x (J w), closed form for w = (1, 1, 0): J w = (1, 2, 0), w x Jw = (0, 0, 1).
-        let t = inertial(1.0, &Vector3::zeros(), &j, &Vector3::zeros(), &Vector3::new(1.0, 1.0, 0.0));
+        let t = inertial(
+            1.0,
+            &Vector3::zeros(),
+            &j,
+            &Vector3::zeros(),
+            &Vector3::new(1.0, 1.0, 0.0),
+        );
         assert!((t.moment - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
     }
 }

@@ -30,7 +30,10 @@ impl Wrench {
     /// A force applied at a point r (body frame, m from the CV).
     #[inline]
     pub fn at(force: Vector3<f64>, r: &Vector3<f64>) -> Wrench {
-        Wrench { force, moment: r.cross(&force) }
+        Wrench {
+            force,
+            moment: r.cross(&force),
+        }
     }
 
     #[inline]
@@ -53,7 +56,10 @@ impl Wrench {
     }
 
     pub fn is_finite(&self) -> bool {
-        self.force.iter().chain(self.moment.iter()).all(|v| v.is_finite())
+        self.force
+            .iter()
+            .chain(self.moment.iter())
+            .all(|v| v.is_finite())
     }
 }
 
@@ -61,7 +67,10 @@ impl std::ops::Add for Wrench {
     type Output = Wrench;
     #[inline]
     fn add(self, o: Wrench) -> Wrench {
-        Wrench { force: self.force + o.force, moment: self.moment + o.moment }
+        Wrench {
+            force: self.force + o.force,
+            moment: self.moment + o.moment,
+        }
     }
 }
 

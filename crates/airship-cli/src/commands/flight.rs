@@ -1,0 +1,517 @@
+//! `simulate`, `trim`, `turn`: flying the model.
+
+use crate::files::{ensure_dir, AtomicFile};
+use crate::input::{self, InputError};
+use crate::output::emit;
+use crate::plot::{write_figure, Figure, Panel, Series};
+use crate::scenario::{self, Scenario};
+use airship_core::sim;
+use airship_core::trim::{self, TrimRequest, TrimResult, TrimVar, EQUATIONS};
+use airship_core::{Inputs, Model, State, VehicleSpec};
+use serde_json::{json, Value};
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+
+/// Trim in level flight (or a climb), with optional explicit aids.
+pub fn trim_level(
+    m: &Model,
+    speed: f64,
+    climb_rad: f64,
+    aids: &[TrimVar],
+) -> Result<TrimResult, InputError> {
+    let mut req = TrimRequest::level(m, speed);
+    req.climb_rad = climb_rad;
+    req.free.extend_from_slice(aids);
+    trim::trim(m, &req).map_err(|e| InputError(format!("trim at {speed} m/s: {e}")))
+}
+
+pub fn trim_json(r: &TrimResult) -> Value {
+    let s = &r.state;
+    let ext = r.inputs.external.to_vector();
+    let aids: serde_json::Map<String, Value> = trim::AidAxis::ALL
+        .iter()
+        .filter(|a| ext[a.index()] != 0.0)
+        .map(|a| {
+            (
+                format!("{}_{}", a.name(), if a.index() < 3 { "n" } else { "n_m" }),
+                json!(ext[a.index()]),
+            )
+        })
+        .collect();
+    let residual: serde_json::Map<String, Value> = EQUATIONS
+        .iter()
+        .zip(r.residual)
+        .map(|(n, v)| (n.to_string(), json!(v)))
+        .collect();
+    json!({
+        "alpha_deg": r.alpha_rad.to_degrees(),
+        "beta_deg": r.beta_rad.to_degrees(),
+        "theta_deg": r.theta_rad.to_degrees(),
+        "phi_deg": r.phi_rad.to_degrees(),
+        "turn_rate_deg_s": r.turn_rate_rad_s.to_degrees(),
+        "state": {
+            "u_m_s": s.velocity_m_s.x, "v_m_s": s.velocity_m_s.y, "w_m_s": s.velocity_m_s.z,
+            "p_rad_s": s.omega_rad_s.x, "q_rad_s": s.omega_rad_s.y, "r_rad_s": s.omega_rad_s.z,
+        },
+        "controls": {
+            "thrust_n": r.inputs.thrust_n,
+            "vectoring_deg": r.inputs.vectoring_rad.to_degrees(),
+            "elevator_deg": r.inputs.elevator_rad.to_degrees(),
+            "rudder_deg": r.inputs.rudder_rad.to_degrees(),
+            "aileron_deg": r.inputs.aileron_rad.to_degrees(),
+        },
+        "trim_aids": aids,
+        "residual": residual,
+        "residual_max": r.max_residual(),
+        "iterations": r.iterations,
+    })
+}
+
+pub fn trim_cmd(
+    m: &Model,
+    speed: f64,
+    climb_deg: f64,
+    aids: &[TrimVar],
+    as_json: bool,
+) -> Result<(), InputError> {
+    let r = trim_level(m, speed, climb_deg.to_radians(), aids)?;
+    let mut v = trim_json(&r);
+    v["speed_m_s"] = json!(speed);
+    v["climb_deg"] = json!(climb_deg);
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Trim at {speed} m/s, climb {climb_deg} deg ({} iterations, largest scaled residual {:.2e})\n",
+            r.iterations,
+            r.max_residual()
+        );
+        s += &format!(
+            "  alpha {:.4} deg  beta {:.4} deg  theta {:.4} deg  phi {:.4} deg\n",
+            r.alpha_rad.to_degrees(),
+            r.beta_rad.to_degrees(),
+            r.theta_rad.to_degrees(),
+            r.phi_rad.to_degrees()
+        );
+        s += &format!(
+            "  u {:.4} m/s  w {:.4} m/s\n  thrust {:.2} N  vectoring {:.3} deg  elevator {:.4} deg  rudder {:.4} deg\n",
+            r.state.velocity_m_s.x, r.state.velocity_m_s.z, r.inputs.thrust_n, r.inputs.vectoring_rad.to_degrees(),
+            r.inputs.elevator_rad.to_degrees(), r.inputs.rudder_rad.to_degrees()
+        );
+        for (k, val) in v["trim_aids"].as_object().unwrap() {
+            s += &format!("  trim aid {k} = {}\n", val);
+        }
+        for (n, val) in EQUATIONS.iter().zip(r.residual) {
+            s += &format!("  residual {n:28} {val:+.3e}\n");
+        }
+        s
+    });
+    Ok(())
+}
+
+pub struct TurnPoint {
+    pub rudder_deg: f64,
+    pub result: Option<TrimResult>,
+}
+
+pub fn turn_sweep(m: &Model, speed: f64, rudders_deg: &[f64]) -> Vec<TurnPoint> {
+    let rad: Vec<f64> = rudders_deg.iter().map(|d| d.to_radians()).collect();
+    trim::steady_turn_sweep(m, speed, &rad)
+        .into_iter()
+        .zip(rudders_deg)
+        .map(|(r, &d)| {
+            if let Err(e) = &r {
+                eprintln!("warning: rudder {d} deg: {e}");
+            }
+            TurnPoint {
+                rudder_deg: d,
+                result: r.ok(),
+            }
+        })
+        .collect()
+}
+
+fn opt(v: Option<f64>) -> Value {
+    v.map(Value::from).unwrap_or(Value::Null)
+}
+
+pub fn turn_json(speed: f64, pts: &[TurnPoint]) -> Value {
+    let col = |f: &dyn Fn(&TrimResult) -> f64| {
+        pts.iter()
+            .map(|p| opt(p.result.as_ref().map(f)))
+            .collect::<Vec<_>>()
+    };
+    json!({
+        "speed_m_s": speed,
+        "rudder_deg": pts.iter().map(|p| p.rudder_deg).collect::<Vec<_>>(),
+        "yaw_rate_deg_s": col(&|r| r.turn_rate_rad_s.to_degrees()),
+        "turn_radius_m": col(&|r| if r.turn_rate_rad_s.abs() > 1e-9 { speed / r.turn_rate_rad_s.abs() } else { f64::MAX }),
+        "roll_deg": col(&|r| r.phi_rad.to_degrees()),
+        "sideslip_deg": col(&|r| r.beta_rad.to_degrees()),
+        "thrust_n": col(&|r| r.inputs.thrust_n),
+        "elevator_deg": col(&|r| r.inputs.elevator_rad.to_degrees()),
+    })
+}
+
+fn turn_outputs(
+    dir: &Path,
+    speed: f64,
+    pts: &[TurnPoint],
+) -> Result<Vec<std::path::PathBuf>, InputError> {
+    ensure_dir(dir)?;
+    let mut f = AtomicFile::create(&dir.join("turn_sweep.csv"))?;
+    let io = |e: std::io::Error| InputError(format!("writing turn_sweep.csv: {e}"));
+    writeln!(
+        f,
+        "rudder_deg,yaw_rate_deg_s,turn_radius_m,roll_deg,sideslip_deg,thrust_n,elevator_deg"
+    )
+    .map_err(io)?;
+    for p in pts {
+        match &p.result {
+            Some(r) => {
+                let radius = if r.turn_rate_rad_s.abs() > 1e-9 {
+                    speed / r.turn_rate_rad_s.abs()
+                } else {
+                    f64::INFINITY
+                };
+                writeln!(
+                    f,
+                    "{},{},{},{},{},{},{}",
+                    p.rudder_deg,
+                    r.turn_rate_rad_s.to_degrees(),
+                    radius,
+                    r.phi_rad.to_degrees(),
+                    r.beta_rad.to_degrees(),
+                    r.inputs.thrust_n,
+                    r.inputs.elevator_rad.to_degrees()
+                )
+                .map_err(io)?;
+            }
+            None => writeln!(f, "{},,,,,,", p.rudder_deg).map_err(io)?,
+        }
+    }
+    let mut files = vec![f.finish()?];
+    let ok: Vec<&TurnPoint> = pts.iter().filter(|p| p.result.is_some()).collect();
+    let x: Vec<f64> = ok.iter().map(|p| p.rudder_deg).collect();
+    let fig = Figure {
+        title: format!(
+            "Steady-turn yaw rate at {:.2} m/s (form of Li & Nahon Fig. 16)",
+            speed
+        ),
+        xlabel: "rudder (deg, trailing edge left positive)".into(),
+        panels: vec![
+            Panel {
+                ylabel: "yaw rate (deg/s)".into(),
+                series: vec![Series {
+                    label: "yaw rate".into(),
+                    x: x.clone(),
+                    y: ok
+                        .iter()
+                        .map(|p| p.result.as_ref().unwrap().turn_rate_rad_s.to_degrees())
+                        .collect(),
+                    markers: false,
+                }],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "angle (deg)".into(),
+                series: vec![
+                    Series {
+                        label: "roll".into(),
+                        x: x.clone(),
+                        y: ok
+                            .iter()
+                            .map(|p| p.result.as_ref().unwrap().phi_rad.to_degrees())
+                            .collect(),
+                        markers: false,
+                    },
+                    Series {
+                        label: "sideslip".into(),
+                        x: x.clone(),
+                        y: ok
+                            .iter()
+                            .map(|p| p.result.as_ref().unwrap().beta_rad.to_degrees())
+                            .collect(),
+                        markers: false,
+                    },
+                ],
+                log_x: false,
+            },
+        ],
+    };
+    files.extend(write_figure(dir, "turn_sweep", &fig)?);
+    Ok(files)
+}
+
+pub fn turn_cmd(
+    m: &Model,
+    speed: f64,
+    rudders_deg: &[f64],
+    out: &Path,
+    as_json: bool,
+) -> Result<(), InputError> {
+    if speed < trim::HOVER_SPEED_M_S {
+        return Err(InputError(format!(
+            "--speed: a steady turn needs airspeed (at least {} m/s)",
+            trim::HOVER_SPEED_M_S
+        )));
+    }
+    let pts = turn_sweep(m, speed, rudders_deg);
+    let files = turn_outputs(out, speed, &pts)?;
+    let mut v = turn_json(speed, &pts);
+    v["files"] = json!(files
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>());
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Steady turns at {speed} m/s\n{:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
+            "rudder", "yaw rate", "radius", "roll", "sideslip", "thrust"
+        );
+        s += &format!(
+            "{:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
+            "deg", "deg/s", "m", "deg", "deg", "N"
+        );
+        for p in &pts {
+            match &p.result {
+                Some(r) => {
+                    let radius = if r.turn_rate_rad_s.abs() > 1e-9 {
+                        speed / r.turn_rate_rad_s.abs()
+                    } else {
+                        f64::INFINITY
+                    };
+                    s += &format!(
+                        "{:10.2} {:14.4} {:14.1} {:10.3} {:10.3} {:10.1}\n",
+                        p.rudder_deg,
+                        r.turn_rate_rad_s.to_degrees(),
+                        radius,
+                        r.phi_rad.to_degrees(),
+                        r.beta_rad.to_degrees(),
+                        r.inputs.thrust_n
+                    );
+                }
+                None => s += &format!("{:10.2} {:>14}\n", p.rudder_deg, "no trim"),
+            }
+        }
+        for f in &files {
+            s += &format!("wrote {}\n", f.display());
+        }
+        s
+    });
+    Ok(())
+}
+
+fn load_model(sc: &Scenario) -> Result<Model, InputError> {
+    let mut spec: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
+    if let Some(w) = sc.spec.wind_ned_m_s {
+        spec.environment.wind_ned_m_s = w;
+    }
+    Model::new(&spec).map_err(|e| input::spec_error(&sc.vehicle_source, &e))
+}
+
+/// CSV header of a time history: states, inputs, air data, then every term's force and moment.
+pub fn csv_header(m: &Model) -> String {
+    let mut h = String::from(
+        "time_s,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,phi_deg,theta_deg,psi_deg,north_m,east_m,down_m,\
+airspeed_m_s,alpha_deg,beta_deg,elevator_deg,rudder_deg,aileron_deg,thrust_n,vectoring_deg",
+    );
+    let t = m.terms(&State::rest(), &Inputs::default());
+    for (name, _) in t.named() {
+        for c in ["fx_n", "fy_n", "fz_n", "mx_n_m", "my_n_m", "mz_n_m"] {
+            h += &format!(",{name}_{c}");
+        }
+    }
+    h
+}
+
+/// One CSV row; also returns (airspeed, alpha, beta) for plotting.
+fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (f64, f64, f64) {
+    use std::fmt::Write as _;
+    line.clear();
+    let air = s.velocity_m_s - m.wind_body(s);
+    let v = air.norm();
+    let alpha = air.z.atan2(air.x);
+    let beta = if v > 0.0 {
+        (air.y / v).clamp(-1.0, 1.0).asin()
+    } else {
+        0.0
+    };
+    let (phi, theta, psi) = s.euler();
+    let w = s.omega_rad_s;
+    let vals = [
+        t,
+        s.velocity_m_s.x,
+        s.velocity_m_s.y,
+        s.velocity_m_s.z,
+        w.x.to_degrees(),
+        w.y.to_degrees(),
+        w.z.to_degrees(),
+        phi.to_degrees(),
+        theta.to_degrees(),
+        psi.to_degrees(),
+        s.position_ned_m.x,
+        s.position_ned_m.y,
+        s.position_ned_m.z,
+        v,
+        alpha.to_degrees(),
+        beta.to_degrees(),
+        u.elevator_rad.to_degrees(),
+        u.rudder_rad.to_degrees(),
+        u.aileron_rad.to_degrees(),
+        u.thrust_n,
+        u.vectoring_rad.to_degrees(),
+    ];
+    for (i, x) in vals.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        let _ = write!(line, "{x}");
+    }
+    for (_, wr) in m.terms(s, u).named() {
+        for x in wr.force.iter().chain(wr.moment.iter()) {
+            let _ = write!(line, ",{x}");
+        }
+    }
+    (v, alpha, beta)
+}
+
+pub fn simulate_cmd(
+    arg: Option<&str>,
+    out: &Path,
+    duration: Option<f64>,
+) -> Result<(), InputError> {
+    let mut sc = scenario::load(arg, duration)?;
+    let m = load_model(&sc)?;
+    let speed = sc.spec.trim.speed_m_s;
+    if let Some(rudders) = &sc.rudders_deg {
+        let pts = turn_sweep(&m, speed, rudders);
+        let files = turn_outputs(out, speed, &pts)?;
+        println!(
+            "scenario {} ({}): {}: steady-turn sweep of {} rudder angles",
+            sc.spec.name,
+            m.spec.name,
+            sc.spec.description,
+            pts.len()
+        );
+        for f in files {
+            println!("wrote {}", f.display());
+        }
+        return Ok(());
+    }
+    let tr = trim_level(&m, speed, sc.spec.trim.climb_deg.to_radians(), &sc.aids)?;
+    sc.plan.base = tr.inputs;
+    ensure_dir(out)?;
+    let csv_path = out.join("time_history.csv");
+    let mut csv = AtomicFile::create(&csv_path)?;
+    writeln!(csv, "{}", csv_header(&m))
+        .map_err(|e| InputError(format!("{}: {e}", csv_path.display())))?;
+    let progress =
+        std::io::stderr().is_terminal() && sc.duration_s / sc.output_interval_s.min(0.01) > 2e5;
+    let mut rows: Vec<[f64; 11]> = Vec::new();
+    let mut next_out = 0.0;
+    let mut line = String::new();
+    let mut io_err: Option<std::io::Error> = None;
+    let mut last_pct = -1;
+    let dur = sc.duration_s;
+    let eps = 1e-9 * sc.output_interval_s;
+    let stats = sim::simulate(&m, &tr.state, &sc.plan, sc.integrator, dur, |t, s, u| {
+        if t + eps >= next_out || t >= dur - eps {
+            let (v, a, b) = csv_row(&m, t, s, u, &mut line);
+            if let Err(e) = writeln!(csv, "{line}") {
+                io_err = Some(e);
+                return false;
+            }
+            let (phi, theta, _) = s.euler();
+            rows.push([
+                t,
+                v,
+                a.to_degrees(),
+                b.to_degrees(),
+                s.omega_rad_s.y.to_degrees(),
+                s.omega_rad_s.z.to_degrees(),
+                theta.to_degrees(),
+                phi.to_degrees(),
+                u.elevator_rad.to_degrees(),
+                u.rudder_rad.to_degrees(),
+                u.thrust_n,
+            ]);
+            next_out += sc.output_interval_s;
+        }
+        if progress {
+            let pct = (100.0 * t / dur) as i32;
+            if pct != last_pct {
+                last_pct = pct;
+                eprint!("\r[{:<50}] {pct:3}%", "#".repeat((pct / 2) as usize));
+            }
+        }
+        true
+    })
+    .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
+    if progress {
+        eprintln!();
+    }
+    if let Some(e) = io_err {
+        return Err(InputError(format!("{}: {e}", csv_path.display())));
+    }
+    let mut files = vec![csv.finish()?];
+    files.extend(write_figure(
+        out,
+        "response",
+        &response_figure(&sc, &m, &rows),
+    )?);
+    println!(
+        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), trim at {} m/s: thrust {:.1} N, elevator {:.3} deg",
+        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, speed, tr.inputs.thrust_n, tr.inputs.elevator_rad.to_degrees()
+    );
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+fn response_figure(sc: &Scenario, m: &Model, rows: &[[f64; 11]]) -> Figure {
+    let step = (rows.len() / 3000).max(1);
+    let pick: Vec<&[f64; 11]> = rows.iter().step_by(step).collect();
+    let t: Vec<f64> = pick.iter().map(|r| r[0]).collect();
+    let col = |k: usize| pick.iter().map(|r| r[k]).collect::<Vec<f64>>();
+    let series = |label: &str, k: usize| Series {
+        label: label.into(),
+        x: t.clone(),
+        y: col(k),
+        markers: false,
+    };
+    Figure {
+        title: format!("{} — {}", sc.spec.name, m.spec.name),
+        xlabel: "time (s)".into(),
+        panels: vec![
+            Panel {
+                ylabel: "rate (deg/s)".into(),
+                series: vec![series("pitch rate q", 4), series("yaw rate r", 5)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "attitude (deg)".into(),
+                series: vec![series("pitch theta", 6), series("roll phi", 7)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "air angles (deg)".into(),
+                series: vec![series("alpha", 2), series("beta", 3)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "airspeed (m/s)".into(),
+                series: vec![series("airspeed", 1)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "controls (deg)".into(),
+                series: vec![series("elevator", 8), series("rudder", 9)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "thrust (N)".into(),
+                series: vec![series("thrust", 10)],
+                log_x: false,
+            },
+        ],
+    }
+}
