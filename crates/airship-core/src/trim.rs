@@ -109,6 +109,8 @@ impl TrimRequest {
         if speed_m_s < HOVER_SPEED_M_S {
             let heaviness_n = (m.mass_kg - m.displaced_air_kg()) * m.g;
             req.free = vec![
+                TrimVar::Alpha,
+                TrimVar::Beta,
                 TrimVar::Theta,
                 TrimVar::Phi,
                 TrimVar::Thrust,
@@ -452,4 +454,47 @@ pub fn steady_turn_sweep(
     out.into_iter()
         .map(|r| r.expect("every angle solved"))
         .collect()
+}
+
+/// Level trim that, where the elevator has no authority (e.g. near the speed where the
+/// CG-below-CV pendulum reverses the elevator's steady effect), first frees the thrust vectoring
+/// and then, as the paper does, adds an explicit pitch and heave trim aid. Returns the result and
+/// the unknowns that had to be added (empty when the plain level trim closed).
+pub fn level_with_fallback(
+    m: &Model,
+    speed_m_s: f64,
+    start: Option<&TrimResult>,
+) -> Result<(TrimResult, Vec<TrimVar>), TrimError> {
+    let base = TrimRequest::level(m, speed_m_s);
+    let extras: [&[TrimVar]; 3] = [
+        &[],
+        &[TrimVar::Vectoring],
+        &[
+            TrimVar::Vectoring,
+            TrimVar::Aid(AidAxis::ForceZ),
+            TrimVar::Aid(AidAxis::MomentY),
+        ],
+    ];
+    let mut last = None;
+    for extra in extras {
+        if base.free.contains(&TrimVar::Vectoring)
+            && extra.contains(&TrimVar::Vectoring)
+            && extra.len() == 1
+        {
+            continue;
+        }
+        let mut req = base.clone();
+        for v in extra {
+            if !req.free.contains(v) {
+                req.free.push(*v);
+            }
+        }
+        for st in [start, None] {
+            match trim_from(m, &req, st) {
+                Ok(r) => return Ok((r, extra.to_vec())),
+                Err(e) => last = Some(e),
+            }
+        }
+    }
+    Err(last.expect("tried"))
 }
