@@ -120,6 +120,53 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Linearise about level trim by central differences: A, B (and C = I, D = 0) in the paper's
+    /// state order [u, w, q, theta, v, p, r, phi]. With --out, also writes A.csv, B.csv, C.csv,
+    /// D.csv, linear_model.json and linear_model.m (Octave/MATLAB).
+    Linearize {
+        vehicle: Option<String>,
+        #[arg(long, value_parser = parse_speed)]
+        speed: f64,
+        #[arg(long)]
+        json: bool,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Stability modes across speed: trim, linearise and eigen-analyse the longitudinal and lateral
+    /// blocks at each speed; named modes followed continuously. Writes plots into DIR.
+    Modes {
+        vehicle: Option<String>,
+        /// A:B:STEP in m/s, e.g. 0:30:1.
+        #[arg(long, value_parser = parse_sweep)]
+        speeds: Sweep,
+        #[arg(long)]
+        json: bool,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Frequency response (Bode) of one state to one input of the linear model at a speed.
+    Bode {
+        vehicle: Option<String>,
+        #[arg(long, value_parser = parse_speed)]
+        speed: f64,
+        /// elevator, rudder, aileron, thrust or vectoring.
+        #[arg(long, default_value = "elevator")]
+        input: String,
+        /// u, w, q, theta, v, p, r or phi.
+        #[arg(long, default_value = "q")]
+        output: String,
+        /// Lowest and highest frequency (rad/s) and the number of log-spaced points.
+        #[arg(long, default_value_t = 0.01)]
+        w_min: f64,
+        #[arg(long, default_value_t = 10.0)]
+        w_max: f64,
+        #[arg(long, default_value_t = 500)]
+        points: usize,
+        #[arg(long)]
+        json: bool,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
 }
 
 fn parse_aids(names: &[String]) -> Result<Vec<TrimVar>, InputError> {
@@ -204,6 +251,54 @@ fn run(cli: Cli) -> Result<(), InputError> {
                 speed,
                 finite_arg("climb", climb)?,
                 &parse_aids(&trim_aid)?,
+                json,
+            )
+        }
+        Command::Linearize {
+            vehicle,
+            speed,
+            json,
+            out,
+        } => {
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            commands::linear::linearize_cmd(&m, speed, out.as_deref(), json)
+        }
+        Command::Modes {
+            vehicle,
+            speeds,
+            json,
+            out,
+        } => {
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            commands::linear::modes_cmd(&m, &speeds.0, &out, json)
+        }
+        Command::Bode {
+            vehicle,
+            speed,
+            input,
+            output,
+            w_min,
+            w_max,
+            points,
+            json,
+            out,
+        } => {
+            if !(w_min.is_finite() && w_max.is_finite() && w_min > 0.0 && w_max > w_min) {
+                return Err(InputError(
+                    "--w-min and --w-max: need 0 < w_min < w_max (rad/s)".into(),
+                ));
+            }
+            if !(2..=100_000).contains(&points) {
+                return Err(InputError("--points: between 2 and 100000".into()));
+            }
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            commands::linear::bode_cmd(
+                &m,
+                speed,
+                &input,
+                &output,
+                (w_min, w_max, points),
+                &out,
                 json,
             )
         }

@@ -25,10 +25,10 @@ pub struct Figure {
 const COLORS: [&str; 6] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
 ];
-const W: f64 = 900.0;
+const W: f64 = 960.0;
 const PANEL_H: f64 = 190.0;
 const LEFT: f64 = 80.0;
-const RIGHT: f64 = 170.0;
+const RIGHT: f64 = 230.0;
 const TOP: f64 = 40.0;
 const GAP: f64 = 30.0;
 

@@ -1,2 +1,3 @@
 pub mod flight;
+pub mod linear;
 pub mod model;

@@ -1,0 +1,405 @@
+//! `linearize`, `modes`, `bode`: the linear model, its modes across speed, frequency response.
+
+use crate::files::{ensure_dir, write_atomic};
+use crate::input::InputError;
+use crate::output::{emit, matrix_json};
+use crate::plot::{write_figure, Figure, Panel, Series};
+use airship_core::linear::{self, LinearModel, INPUTS, INPUT_UNITS, STATES, STATE_UNITS};
+use airship_core::modes::{self, Mode, SpeedModes};
+use airship_core::trim;
+use airship_core::Model;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
+    let (tr, extra) = trim::level_with_fallback(m, speed, None)
+        .map_err(|e| InputError(format!("trim at {speed} m/s: {e}")))?;
+    Ok((linear::linearize(m, &tr, linear::RELATIVE_STEP), extra))
+}
+
+fn extra_names(extra: &[trim::TrimVar]) -> Vec<String> {
+    extra
+        .iter()
+        .map(|v| match v {
+            trim::TrimVar::Aid(a) => format!("trim aid {}", a.name()),
+            other => format!("{other:?}").to_lowercase(),
+        })
+        .collect()
+}
+
+fn linear_json(lm: &LinearModel, speed: f64, extra: &[trim::TrimVar]) -> Value {
+    let (lf, lt) = lm.coupling();
+    json!({
+        "speed_m_s": speed,
+        "states": STATES, "state_units": STATE_UNITS,
+        "inputs": INPUTS, "input_units": INPUT_UNITS,
+        "outputs": STATES, "output_units": STATE_UNITS,
+        "A": matrix_json(&lm.a), "B": matrix_json(&lm.b), "C": matrix_json(&lm.c), "D": matrix_json(&lm.d),
+        "trim": crate::commands::flight::trim_json(&lm.trim),
+        "trim_extra_unknowns": extra_names(extra),
+        "block_coupling": {"longitudinal_rows_lateral_columns": lf, "lateral_rows_longitudinal_columns": lt},
+        "finite_difference": {"relative_step": linear::RELATIVE_STEP, "state_steps": lm.state_steps, "input_steps": lm.input_steps},
+    })
+}
+
+fn csv_matrix<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
+    m: &nalgebra::Matrix<f64, R, C, S>,
+) -> String {
+    let mut s = String::new();
+    for r in 0..m.nrows() {
+        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:e}", m[(r, c)])).collect();
+        s += &row.join(",");
+        s.push('\n');
+    }
+    s
+}
+
+fn octave_matrix<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
+    name: &str,
+    m: &nalgebra::Matrix<f64, R, C, S>,
+) -> String {
+    let mut s = format!("{name} = [\n");
+    for r in 0..m.nrows() {
+        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:e}", m[(r, c)])).collect();
+        let _ = writeln!(s, "  {};", row.join(", "));
+    }
+    s + "];\n"
+}
+
+/// A.csv, B.csv, C.csv, D.csv (numpy.loadtxt), linear_model.json and linear_model.m (Octave/MATLAB).
+fn write_exports(dir: &Path, lm: &LinearModel, v: &Value) -> Result<Vec<PathBuf>, InputError> {
+    ensure_dir(dir)?;
+    let mut files = vec![
+        write_atomic(&dir.join("A.csv"), csv_matrix(&lm.a).as_bytes())?,
+        write_atomic(&dir.join("B.csv"), csv_matrix(&lm.b).as_bytes())?,
+        write_atomic(&dir.join("C.csv"), csv_matrix(&lm.c).as_bytes())?,
+        write_atomic(&dir.join("D.csv"), csv_matrix(&lm.d).as_bytes())?,
+        write_atomic(
+            &dir.join("linear_model.json"),
+            serde_json::to_string_pretty(v).expect("json").as_bytes(),
+        )?,
+    ];
+    let q = |xs: &[&str]| {
+        xs.iter()
+            .map(|x| format!("'{x}'"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut m = format!(
+        "% Linear airship model about trim at {} m/s (airship linearize). States and outputs: {}; inputs: {}.\n% Units: states {}; inputs {}.\n",
+        v["speed_m_s"], STATES.join(" "), INPUTS.join(" "), STATE_UNITS.join(" "), INPUT_UNITS.join(" ")
+    );
+    m += &octave_matrix("A", &lm.a);
+    m += &octave_matrix("B", &lm.b);
+    m += &octave_matrix("C", &lm.c);
+    m += &octave_matrix("D", &lm.d);
+    let _ = writeln!(
+        m,
+        "state_names = {{{}}};\ninput_names = {{{}}};",
+        q(&STATES),
+        q(&INPUTS)
+    );
+    m += "if exist('ss') == 2 || exist('ss') == 5\n  sys = ss(A, B, C, D, 'StateName', state_names, 'InputName', input_names, 'OutputName', state_names);\nend\n";
+    files.push(write_atomic(&dir.join("linear_model.m"), m.as_bytes())?);
+    Ok(files)
+}
+
+pub fn linearize_cmd(
+    m: &Model,
+    speed: f64,
+    out: Option<&Path>,
+    as_json: bool,
+) -> Result<(), InputError> {
+    let (lm, extra) = linear_at(m, speed)?;
+    let mut v = linear_json(&lm, speed, &extra);
+    if let Some(dir) = out {
+        let files = write_exports(dir, &lm, &v)?;
+        v["files"] = json!(files
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>());
+    }
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Linear model about level trim at {speed} m/s (states {}; inputs {})\n",
+            STATES.join(" "),
+            INPUTS.join(" ")
+        );
+        if !extra.is_empty() {
+            s += &format!(
+                "note: the trim needed {} besides the usual unknowns\n",
+                extra_names(&extra).join(", ")
+            );
+        }
+        s += "A =\n";
+        s += &crate::output::matrix_text(&lm.a, "  ");
+        s += "B =\n";
+        s += &crate::output::matrix_text(&lm.b, "  ");
+        let (lf, lt) = lm.coupling();
+        s += &format!("block coupling (Eq. 31): long rows/lat columns {lf:.3e}, lat rows/long columns {lt:.3e}\n");
+        if let Some(f) = v.get("files") {
+            for p in f.as_array().unwrap() {
+                s += &format!("wrote {}\n", p.as_str().unwrap());
+            }
+        }
+        s
+    });
+    Ok(())
+}
+
+fn c2(c: nalgebra::Complex<f64>) -> Value {
+    json!([c.re, c.im])
+}
+
+fn mode_json(md: &Mode) -> Value {
+    let states = md.block.states();
+    json!({
+        "name": md.name,
+        "block": md.block.name(),
+        "eigenvalue": c2(md.eigenvalue),
+        "natural_frequency_rad_s": md.natural_frequency_rad_s,
+        "damping_ratio": md.damping_ratio,
+        "time_constant_s": if md.time_constant_s.is_finite() { json!(md.time_constant_s) } else { Value::Null },
+        "eigenvector": states.iter().zip(md.eigenvector.iter()).map(|(s, c)| (s.to_string(), c2(*c))).collect::<serde_json::Map<_, _>>(),
+        "reference_state": md.reference_state,
+        "continuity": md.continuity,
+    })
+}
+
+pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result<(), InputError> {
+    let r = modes::sweep(m, speeds).map_err(|e| InputError(format!("mode sweep: {e}")))?;
+    let files = mode_plots(out, m, &r)?;
+    let v = json!({
+        "vehicle": m.spec.name,
+        "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
+        "speeds": r.iter().map(|s| json!({
+            "speed_m_s": s.speed_m_s,
+            "trim_extra_unknowns": extra_names(&s.trim_extra_unknowns),
+            "block_coupling": [s.coupling.0, s.coupling.1],
+            "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "files": files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+    });
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Modes of {} (eigenvalue, natural frequency, damping ratio)\n",
+            m.spec.name
+        );
+        for sp in &r {
+            s += &format!(
+                "{} m/s{}\n",
+                sp.speed_m_s,
+                if sp.trim_extra_unknowns.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " (trim used {})",
+                        extra_names(&sp.trim_extra_unknowns).join(", ")
+                    )
+                }
+            );
+            for md in &sp.modes {
+                s += &format!(
+                    "  {:12} {:30} {:>11.5} {:>+11.5}j  wn {:8.5} rad/s  zeta {:7.4}\n",
+                    md.block.name(),
+                    md.name,
+                    md.eigenvalue.re,
+                    md.eigenvalue.im,
+                    md.natural_frequency_rad_s,
+                    md.damping_ratio
+                );
+            }
+        }
+        for f in &files {
+            s += &format!("wrote {}\n", f.display());
+        }
+        s
+    });
+    Ok(())
+}
+
+/// Figs. 19 and 21 (real eigenvalues vs speed; frequency and damping of the oscillations) and
+/// Fig. 20 (Argand diagrams of the eigenvectors at the highest speed).
+fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, InputError> {
+    ensure_dir(dir)?;
+    let mut files = Vec::new();
+    for (block, names, fig) in [
+        (modes::Block::Longitudinal, modes::LONG_NAMES, "19"),
+        (modes::Block::Lateral, modes::LAT_NAMES, "21"),
+    ] {
+        let pick = |name: &str, f: &dyn Fn(&Mode) -> f64| -> Series {
+            let mut x = Vec::new();
+            let mut y = Vec::new();
+            for s in r {
+                for md in s
+                    .modes
+                    .iter()
+                    .filter(|md| md.block == block && md.name == name)
+                {
+                    x.push(s.speed_m_s);
+                    y.push(f(md));
+                }
+            }
+            Series {
+                label: name.to_string(),
+                x,
+                y,
+                markers: true,
+            }
+        };
+        let panels = vec![
+            Panel {
+                ylabel: "real eigenvalue (1/s)".into(),
+                series: vec![
+                    pick(names[0], &|m| m.eigenvalue.re),
+                    pick(names[1], &|m| m.eigenvalue.re),
+                ],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "natural frequency (rad/s)".into(),
+                series: vec![pick(names[2], &|m| m.natural_frequency_rad_s)],
+                log_x: false,
+            },
+            Panel {
+                ylabel: "damping ratio".into(),
+                series: vec![pick(names[2], &|m| m.damping_ratio)],
+                log_x: false,
+            },
+        ];
+        let f = Figure {
+            title: format!(
+                "{} {} modes vs speed (form of Li & Nahon Fig. {fig})",
+                m.spec.name,
+                block.name()
+            ),
+            xlabel: "speed (m/s)".into(),
+            panels,
+        };
+        files.extend(write_figure(dir, &format!("modes_{}", block.name()), &f)?);
+    }
+    if let Some(top) = r.last() {
+        let mut panels = Vec::new();
+        for md in &top.modes {
+            let states = md.block.states();
+            let series = states
+                .iter()
+                .zip(md.eigenvector.iter())
+                .map(|(s, c)| Series {
+                    label: s.to_string(),
+                    x: vec![0.0, c.re],
+                    y: vec![0.0, c.im],
+                    markers: false,
+                })
+                .collect();
+            panels.push(Panel {
+                ylabel: format!("{} (Im)", md.name),
+                series,
+                log_x: false,
+            });
+        }
+        let f = Figure {
+            title: format!(
+                "Eigenvectors at {} m/s, nondimensional (form of Li & Nahon Fig. 20)",
+                top.speed_m_s
+            ),
+            xlabel: "real part".into(),
+            panels,
+        };
+        files.extend(write_figure(dir, "eigenvectors", &f)?);
+    }
+    Ok(files)
+}
+
+pub fn state_index(name: &str) -> Result<usize, InputError> {
+    STATES.iter().position(|s| *s == name).ok_or_else(|| {
+        InputError(format!(
+            "--output: `{name}` is not a state ({})",
+            STATES.join(", ")
+        ))
+    })
+}
+
+pub fn input_index(name: &str) -> Result<usize, InputError> {
+    INPUTS.iter().position(|s| *s == name).ok_or_else(|| {
+        InputError(format!(
+            "--input: `{name}` is not an input ({})",
+            INPUTS.join(", ")
+        ))
+    })
+}
+
+pub fn bode_cmd(
+    m: &Model,
+    speed: f64,
+    input: &str,
+    output: &str,
+    w: (f64, f64, usize),
+    out: &Path,
+    as_json: bool,
+) -> Result<(), InputError> {
+    let (i, o) = (input_index(input)?, state_index(output)?);
+    let (lm, extra) = linear_at(m, speed)?;
+    let freqs = linear::log_grid(w.0, w.1, w.2);
+    let (mag, ph) = linear::bode(&lm, i, o, &freqs);
+    // The plot shows the paper's two standard responses (Figs. 17-18) and the requested one.
+    let mut pairs = vec![("elevator", "q"), ("rudder", "r")];
+    if !pairs.contains(&(input, output)) {
+        pairs.push((input, output));
+    }
+    let mut panels = Vec::new();
+    for (pi, po) in &pairs {
+        let (mg, p) = linear::bode(&lm, input_index(pi)?, state_index(po)?, &freqs);
+        panels.push(Panel {
+            ylabel: format!("|{po}/{pi}| (dB)"),
+            series: vec![Series {
+                label: format!("{po}/{pi}"),
+                x: freqs.clone(),
+                y: mg,
+                markers: false,
+            }],
+            log_x: true,
+        });
+        panels.push(Panel {
+            ylabel: format!("phase {po}/{pi} (deg)"),
+            series: vec![Series {
+                label: format!("{po}/{pi}"),
+                x: freqs.clone(),
+                y: p,
+                markers: false,
+            }],
+            log_x: true,
+        });
+    }
+    ensure_dir(out)?;
+    let fig = Figure {
+        title: format!(
+            "{} frequency response at {} m/s (form of Li & Nahon Figs. 17-18)",
+            m.spec.name, speed
+        ),
+        xlabel: "frequency (rad/s)".into(),
+        panels,
+    };
+    let files = write_figure(out, "bode", &fig)?;
+    let v = json!({
+        "speed_m_s": speed,
+        "input": input, "output": output,
+        "units": format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]),
+        "frequency_rad_s": freqs, "magnitude_db": mag, "phase_deg": ph,
+        "trim_extra_unknowns": extra_names(&extra),
+        "files": files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+    });
+    emit(as_json, &v, || {
+        let mut s = format!("Frequency response {output}/{input} at {speed} m/s ({} per {})\n{:>14} {:>12} {:>12}\n", STATE_UNITS[o], INPUT_UNITS[i], "rad/s", "dB", "deg");
+        let step = (freqs.len() / 25).max(1);
+        for k in (0..freqs.len()).step_by(step) {
+            s += &format!("{:14.5} {:12.4} {:12.3}\n", freqs[k], mag[k], ph[k]);
+        }
+        for f in &files {
+            s += &format!("wrote {}\n", f.display());
+        }
+        s
+    });
+    Ok(())
+}
