@@ -1,12 +1,7 @@
 //! `airship`: the command-line front end. Thin: it parses arguments and files, calls the library,
 //! and prints. Every error a user can cause exits with code 2 and a message naming what is wrong.
 
-mod commands;
-mod files;
-mod input;
-mod output;
-mod plot;
-mod scenario;
+use airship_cli::{commands, input};
 
 use airship_core::trim::{AidAxis, TrimVar};
 use airship_core::Inputs;

@@ -323,8 +323,7 @@ airspeed_m_s,alpha_deg,beta_deg,elevator_deg,rudder_deg,aileron_deg,thrust_n,vec
 }
 
 /// One CSV row; also returns (airspeed, alpha, beta) for plotting.
-fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (f64, f64, f64) {
-    use std::fmt::Write as _;
+pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (f64, f64, f64) {
     line.clear();
     let air = s.velocity_m_s - m.wind_body(s);
     let v = air.norm();
@@ -359,15 +358,18 @@ fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (f64,
         u.thrust_n,
         u.vectoring_rad.to_degrees(),
     ];
+    // ryu: shortest round-trip formatting, deterministic and several times faster than Display.
+    let mut buf = ryu::Buffer::new();
     for (i, x) in vals.iter().enumerate() {
         if i > 0 {
             line.push(',');
         }
-        let _ = write!(line, "{x}");
+        line.push_str(buf.format(*x));
     }
     for (_, wr) in m.terms(s, u).named() {
         for x in wr.force.iter().chain(wr.moment.iter()) {
-            let _ = write!(line, ",{x}");
+            line.push(',');
+            line.push_str(buf.format(*x));
         }
     }
     (v, alpha, beta)
@@ -401,21 +403,66 @@ pub fn simulate_cmd(
     ensure_dir(out)?;
     let csv_path = out.join("time_history.csv");
     let mut csv = AtomicFile::create(&csv_path)?;
-    writeln!(csv, "{}", csv_header(&m))
-        .map_err(|e| InputError(format!("{}: {e}", csv_path.display())))?;
     let progress =
         std::io::stderr().is_terminal() && sc.duration_s / sc.output_interval_s.min(0.01) > 2e5;
-    let mut rows: Vec<[f64; 11]> = Vec::new();
+    let (stats, rows) = record_csv(
+        &m,
+        &tr.state,
+        &sc.plan,
+        sc.integrator,
+        sc.duration_s,
+        sc.output_interval_s,
+        &mut csv,
+        progress,
+    )
+    .map_err(|e| {
+        InputError(format!(
+            "scenario {}: {e} ({})",
+            sc.spec.name,
+            csv_path.display()
+        ))
+    })?;
+    let dur = sc.duration_s;
+    let mut files = vec![csv.finish()?];
+    files.extend(write_figure(
+        out,
+        "response",
+        &response_figure(&sc, &m, &rows),
+    )?);
+    println!(
+        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), trim at {} m/s: thrust {:.1} N, elevator {:.3} deg",
+        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, speed, tr.inputs.thrust_n, tr.inputs.elevator_rad.to_degrees()
+    );
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+/// Fly a plan and write the CSV time history (header and one row every `interval_s`) to `w`.
+/// Returns the integrator's statistics and the rows the response plot needs.
+#[allow(clippy::too_many_arguments)]
+pub fn record_csv<W: Write>(
+    m: &Model,
+    initial: &State,
+    plan: &sim::InputPlan,
+    integrator: sim::Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+) -> Result<(sim::SimStats, Vec<[f64; 11]>), String> {
+    writeln!(w, "{}", csv_header(m)).map_err(|e| e.to_string())?;
+    let mut rows: Vec<[f64; 11]> = Vec::with_capacity((duration_s / interval_s) as usize + 2);
     let mut next_out = 0.0;
     let mut line = String::new();
     let mut io_err: Option<std::io::Error> = None;
     let mut last_pct = -1;
-    let dur = sc.duration_s;
-    let eps = 1e-9 * sc.output_interval_s;
-    let stats = sim::simulate(&m, &tr.state, &sc.plan, sc.integrator, dur, |t, s, u| {
-        if t + eps >= next_out || t >= dur - eps {
-            let (v, a, b) = csv_row(&m, t, s, u, &mut line);
-            if let Err(e) = writeln!(csv, "{line}") {
+    let eps = 1e-9 * interval_s;
+    let stats = sim::simulate(m, initial, plan, integrator, duration_s, |t, s, u| {
+        if t + eps >= next_out || t >= duration_s - eps {
+            let (v, a, b) = csv_row(m, t, s, u, &mut line);
+            if let Err(e) = writeln!(w, "{line}") {
                 io_err = Some(e);
                 return false;
             }
@@ -433,10 +480,10 @@ pub fn simulate_cmd(
                 u.rudder_rad.to_degrees(),
                 u.thrust_n,
             ]);
-            next_out += sc.output_interval_s;
+            next_out += interval_s;
         }
         if progress {
-            let pct = (100.0 * t / dur) as i32;
+            let pct = (100.0 * t / duration_s) as i32;
             if pct != last_pct {
                 last_pct = pct;
                 eprint!("\r[{:<50}] {pct:3}%", "#".repeat((pct / 2) as usize));
@@ -444,27 +491,14 @@ pub fn simulate_cmd(
         }
         true
     })
-    .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
+    .map_err(|e| e.to_string())?;
     if progress {
         eprintln!();
     }
     if let Some(e) = io_err {
-        return Err(InputError(format!("{}: {e}", csv_path.display())));
+        return Err(e.to_string());
     }
-    let mut files = vec![csv.finish()?];
-    files.extend(write_figure(
-        out,
-        "response",
-        &response_figure(&sc, &m, &rows),
-    )?);
-    println!(
-        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), trim at {} m/s: thrust {:.1} N, elevator {:.3} deg",
-        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, speed, tr.inputs.thrust_n, tr.inputs.elevator_rad.to_degrees()
-    );
-    for f in files {
-        println!("wrote {}", f.display());
-    }
-    Ok(())
+    Ok((stats, rows))
 }
 
 fn response_figure(sc: &Scenario, m: &Model, rows: &[[f64; 11]]) -> Figure {
