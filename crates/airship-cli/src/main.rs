@@ -85,6 +85,21 @@ enum Command {
         /// Override the scenario's duration (s).
         #[arg(long)]
         duration: Option<f64>,
+        /// Override the integrator.
+        #[arg(long, value_enum)]
+        integrator: Option<airship_cli::scenario::IntegratorKind>,
+        /// Override the RK4 step (or the adaptive integrator's largest step), s.
+        #[arg(long)]
+        step: Option<f64>,
+        /// Override the adaptive integrator's tolerance.
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// Fly without writing files; print the run's statistics and final state.
+        #[arg(long)]
+        no_output: bool,
+        /// With --no-output: print the statistics as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Trim in steady straight flight: states, controls and the residual of every equation.
     Trim {
@@ -228,11 +243,10 @@ fn run(cli: Cli) -> Result<(), InputError> {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::model::aero(&m, speed, &alpha_sweep.0, json)
         }
-        Command::Simulate {
-            scenario,
-            out,
-            duration,
-        } => commands::flight::simulate_cmd(scenario.as_deref(), &out, duration),
+        Command::Simulate { scenario, out, duration, integrator, step, tolerance, no_output, json } => {
+            let opts = commands::flight::SimOptions { duration_s: duration, step_s: step, integrator, tolerance, no_output, json };
+            commands::flight::simulate_cmd(scenario.as_deref(), &out, &opts)
+        }
         Command::Trim {
             vehicle,
             speed,

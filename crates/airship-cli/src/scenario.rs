@@ -49,7 +49,7 @@ pub struct ScenarioSpec {
     pub turn_sweep: Option<TurnSweepSpec>,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorKind {
     #[default]

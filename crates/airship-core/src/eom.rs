@@ -125,7 +125,71 @@ impl Terms {
     }
 
     pub fn total(&self) -> Wrench {
-        self.named().iter().fold(Wrench::ZERO, |a, (_, w)| a + *w)
+        self.gravity
+            + self.buoyancy
+            + self.inertial
+            + self.added_mass_coupling
+            + self.added_mass_wind
+            + self.hull_viscous
+            + self.fin_normal
+            + self.fin_downwash_on_hull
+            + self.axial_drag_hull
+            + self.axial_drag_fins
+            + self.control_surfaces
+            + self.thrust
+            + self.external
+    }
+}
+
+/// The terms, as keys for a [`TermSink`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Term {
+    Gravity,
+    Buoyancy,
+    Inertial,
+    AddedMassCoupling,
+    AddedMassWind,
+    HullViscous,
+    FinNormal,
+    FinDownwashOnHull,
+    AxialDragHull,
+    AxialDragFins,
+    ControlSurfaces,
+    Thrust,
+    External,
+}
+
+/// Where [`Model::evaluate`] puts each term's wrench.
+pub trait TermSink {
+    fn add(&mut self, term: Term, w: Wrench);
+}
+
+impl TermSink for Wrench {
+    #[inline(always)]
+    fn add(&mut self, _: Term, w: Wrench) {
+        *self += w;
+    }
+}
+
+impl TermSink for Terms {
+    #[inline(always)]
+    fn add(&mut self, term: Term, w: Wrench) {
+        let f = match term {
+            Term::Gravity => &mut self.gravity,
+            Term::Buoyancy => &mut self.buoyancy,
+            Term::Inertial => &mut self.inertial,
+            Term::AddedMassCoupling => &mut self.added_mass_coupling,
+            Term::AddedMassWind => &mut self.added_mass_wind,
+            Term::HullViscous => &mut self.hull_viscous,
+            Term::FinNormal => &mut self.fin_normal,
+            Term::FinDownwashOnHull => &mut self.fin_downwash_on_hull,
+            Term::AxialDragHull => &mut self.axial_drag_hull,
+            Term::AxialDragFins => &mut self.axial_drag_fins,
+            Term::ControlSurfaces => &mut self.control_surfaces,
+            Term::Thrust => &mut self.thrust,
+            Term::External => &mut self.external,
+        };
+        *f += w;
     }
 }
 
@@ -133,6 +197,9 @@ impl Model {
     /// Wind in body axes.
     #[inline]
     pub fn wind_body(&self, s: &State) -> Vector3<f64> {
+        if self.wind_ned == Vector3::zeros() {
+            return Vector3::zeros();
+        }
         s.attitude.inverse_transform_vector(&self.wind_ned)
     }
 
@@ -145,56 +212,78 @@ impl Model {
         }
     }
 
-    /// Every term at a state and input.
+    /// Every term at a state and input, by name.
     pub fn terms(&self, s: &State, u: &Inputs) -> Terms {
-        let down = s.attitude.inverse_transform_vector(&Vector3::z());
+        let mut t = Terms::default();
+        self.evaluate(s, u, &mut t);
+        t
+    }
+
+    /// The sum of every term (what Eq. (1) needs), by the same code path as [`Model::terms`].
+    #[inline]
+    pub fn total_wrench(&self, s: &State, u: &Inputs) -> Wrench {
+        let mut w = Wrench::ZERO;
+        self.evaluate(s, u, &mut w);
+        w
+    }
+
+    /// Evaluate every term in the documented order into a sink: a [`Terms`] keeps them apart,
+    /// a [`Wrench`] only sums them (the integrators' path, which then stores nothing per term).
+    #[inline]
+    pub fn evaluate<S: TermSink>(&self, s: &State, u: &Inputs, sink: &mut S) {
+        // Third row of the body-to-NED rotation, i.e. R^T e_z, from the quaternion directly.
+        let q = s.attitude.quaternion();
+        let down = Vector3::new(
+            2.0 * (q.i * q.k - q.w * q.j),
+            2.0 * (q.j * q.k + q.w * q.i),
+            q.w * q.w - q.i * q.i - q.j * q.j + q.k * q.k,
+        );
         let wind_b = self.wind_body(s);
-        let air = AirMotion {
-            v_air: s.velocity_m_s - wind_b,
-            omega: s.omega_rad_s,
-        };
+        let air = AirMotion { v_air: s.velocity_m_s - wind_b, omega: s.omega_rad_s };
         let rho = self.rho;
         let cmd = u.surfaces();
-        let mut t = Terms {
-            gravity: gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
-            buoyancy: gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
-            inertial: inertia::inertial(
-                self.mass_kg,
-                &self.cg_m,
-                &self.inertia_cv,
-                &s.velocity_m_s,
-                &s.omega_rad_s,
-            ),
-            added_mass_coupling: added_mass::coupling(&self.added_mass_blocks, &air),
-            added_mass_wind: added_mass::steady_wind(
-                &self.added_mass_blocks,
-                &s.omega_rad_s,
-                &wind_b,
-            ),
-            hull_viscous: self.crossflow.eval(rho, &air),
-            axial_drag_hull: axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
-            external: u.external,
-            ..Terms::default()
-        };
+        sink.add(Term::Gravity, gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down));
+        sink.add(Term::Buoyancy, gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down));
+        sink.add(
+            Term::Inertial,
+            inertia::inertial(self.mass_kg, &self.cg_m, &self.inertia_cv, &s.velocity_m_s, &s.omega_rad_s),
+        );
+        sink.add(Term::AddedMassCoupling, added_mass::coupling(&self.added_mass_blocks, &air));
+        if wind_b != Vector3::zeros() {
+            sink.add(Term::AddedMassWind, added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b));
+        }
+        sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
         for fin in &self.fins {
             let flow = fin.aero.flow(rho, &air);
-            t.fin_normal += fin.aero.normal_force(&flow);
-            t.fin_downwash_on_hull += fin.downwash.eval(&fin.aero, &flow);
-            t.axial_drag_fins += fin.aero.axial_drag(rho, &flow);
+            sink.add(Term::FinNormal, fin.aero.normal_force(&flow));
+            sink.add(Term::FinDownwashOnHull, fin.downwash.eval(&fin.aero, &flow));
+            sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, &flow));
             if let Some(flap) = &fin.flap {
-                t.control_surfaces += flap.eval(rho, &flow, flap.deflection(&cmd));
+                let d = flap.deflection(&cmd);
+                if d != 0.0 {
+                    sink.add(Term::ControlSurfaces, flap.eval(rho, &flow, d));
+                }
             }
         }
+        sink.add(Term::AxialDragHull, axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x));
+        // Thrusters usually share one vectoring range: reuse the last sine and cosine.
+        let mut last_mu = f64::NAN;
+        let mut sc = (0.0, 1.0);
         for th in &self.thrusters {
-            t.thrust += th.eval(u.thrust_n, u.vectoring_rad);
+            let mu = th.vector_angle(u.vectoring_rad);
+            if mu != last_mu {
+                sc = mu.sin_cos();
+                last_mu = mu;
+            }
+            sink.add(Term::Thrust, th.eval_with(u.thrust_n, sc));
         }
-        t
+        sink.add(Term::External, u.external);
     }
 
     /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.
     #[inline]
     pub fn accelerations(&self, s: &State, u: &Inputs) -> Vector6<f64> {
-        self.total_mass_inverse * self.terms(s, u).total().to_vector()
+        self.total_mass_inverse * self.total_wrench(s, u).to_vector()
     }
 
     /// The full state derivative.

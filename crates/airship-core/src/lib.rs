@@ -8,6 +8,7 @@
 
 pub mod eom;
 pub mod factors;
+pub mod fastmath;
 pub mod fin;
 pub mod hull;
 pub mod linear;
@@ -19,7 +20,7 @@ pub mod terms;
 pub mod trim;
 pub mod vehicle;
 
-pub use eom::{Inputs, State, StateDot, Terms};
+pub use eom::{Inputs, State, StateDot, Term, TermSink, Terms};
 pub use model::Model;
 pub use terms::Wrench;
 pub use vehicle::{SpecError, VehicleSpec};

@@ -172,6 +172,7 @@ impl Model {
                     aero: FinAero {
                         lift_slope_ratio: kappa,
                         stall_rad: fs.stall_angle_deg.to_radians(),
+                        tan_stall: fs.stall_angle_deg.to_radians().tan(),
                         axial_cd_area_m2: ae.fin_axial_drag_coefficient * fin_ref_area * share,
                         geom,
                     },

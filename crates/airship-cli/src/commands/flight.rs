@@ -375,12 +375,61 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (
     (v, alpha, beta)
 }
 
-pub fn simulate_cmd(
-    arg: Option<&str>,
-    out: &Path,
-    duration: Option<f64>,
-) -> Result<(), InputError> {
-    let mut sc = scenario::load(arg, duration)?;
+/// Command-line overrides of a scenario's integration settings.
+#[derive(Debug, Clone, Default)]
+pub struct SimOptions {
+    pub duration_s: Option<f64>,
+    pub step_s: Option<f64>,
+    pub integrator: Option<scenario::IntegratorKind>,
+    pub tolerance: Option<f64>,
+    /// Fly without writing any file; print the run's statistics and final state.
+    pub no_output: bool,
+    pub json: bool,
+}
+
+fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
+    let bad = |flag: &str| InputError(format!("--{flag}: must be a finite number greater than zero"));
+    let step = match o.step_s {
+        Some(h) if !(h.is_finite() && h > 0.0) => return Err(bad("step")),
+        Some(h) => h,
+        None => match sc.integrator {
+            sim::Integrator::Rk4 { step_s } => step_s,
+            sim::Integrator::Adaptive { max_step_s, .. } => max_step_s,
+        },
+    };
+    let tol = match (o.tolerance, sc.integrator) {
+        (Some(t), _) if !(t.is_finite() && t > 0.0 && t < 1.0) => return Err(InputError("--tolerance: must lie in (0, 1)".into())),
+        (Some(t), _) => t,
+        (None, sim::Integrator::Adaptive { rtol, .. }) => rtol,
+        (None, _) => 1e-8,
+    };
+    let kind = o.integrator.unwrap_or(match sc.integrator {
+        sim::Integrator::Rk4 { .. } => scenario::IntegratorKind::Rk4,
+        sim::Integrator::Adaptive { .. } => scenario::IntegratorKind::Adaptive,
+    });
+    sc.integrator = match kind {
+        scenario::IntegratorKind::Rk4 => sim::Integrator::Rk4 { step_s: step },
+        scenario::IntegratorKind::Adaptive => sim::Integrator::Adaptive { rtol: tol, atol: tol, max_step_s: step },
+    };
+    if o.step_s.is_some() && sc.spec.output_interval_s.is_none() {
+        sc.output_interval_s = step;
+    }
+    Ok(())
+}
+
+fn state_json(s: &State) -> Value {
+    let (phi, theta, psi) = s.euler();
+    json!({
+        "u_m_s": s.velocity_m_s.x, "v_m_s": s.velocity_m_s.y, "w_m_s": s.velocity_m_s.z,
+        "p_rad_s": s.omega_rad_s.x, "q_rad_s": s.omega_rad_s.y, "r_rad_s": s.omega_rad_s.z,
+        "phi_rad": phi, "theta_rad": theta, "psi_rad": psi,
+        "north_m": s.position_ned_m.x, "east_m": s.position_ned_m.y, "down_m": s.position_ned_m.z,
+    })
+}
+
+pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<(), InputError> {
+    let mut sc = scenario::load(arg, opts.duration_s)?;
+    apply_options(&mut sc, opts)?;
     let m = load_model(&sc)?;
     let speed = sc.spec.trim.speed_m_s;
     if let Some(rudders) = &sc.rudders_deg {
@@ -400,6 +449,29 @@ pub fn simulate_cmd(
     }
     let tr = trim_level(&m, speed, sc.spec.trim.climb_deg.to_radians(), &sc.aids)?;
     sc.plan.base = tr.inputs;
+    if opts.no_output {
+        let mut last = tr.state;
+        let t0 = std::time::Instant::now();
+        let stats = sim::simulate(&m, &tr.state, &sc.plan, sc.integrator, sc.duration_s, |_, s, _| {
+            last = *s;
+            true
+        })
+        .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
+        let wall = t0.elapsed().as_secs_f64();
+        let v = json!({
+            "scenario": sc.spec.name, "vehicle": m.spec.name, "duration_s": sc.duration_s,
+            "steps": stats.steps, "rejected_steps": stats.rejected, "derivative_evaluations": stats.derivative_evaluations,
+            "stepping_wall_s": wall, "sim_seconds_per_wall_second": sc.duration_s / wall,
+            "final_state": state_json(&last),
+        });
+        emit(opts.json, &v, || {
+            format!(
+                "scenario {} ({}): {} s simulated in {:.4} s of stepping ({:.0}x real time), {} steps, {} derivative evaluations\n",
+                sc.spec.name, m.spec.name, sc.duration_s, wall, sc.duration_s / wall, stats.steps, stats.derivative_evaluations
+            )
+        });
+        return Ok(());
+    }
     ensure_dir(out)?;
     let csv_path = out.join("time_history.csv");
     let mut csv = AtomicFile::create(&csv_path)?;

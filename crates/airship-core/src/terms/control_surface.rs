@@ -50,11 +50,9 @@ impl Flap {
         let dcl = self.cl_delta * self.eta_d.at(delta) * delta;
         let s = delta.sin();
         let dcd = self.cd_factor * s * s;
-        let lift = Wrench::at(
-            (f.q0 * self.area_m2 * dcl) * self.normal,
-            &self.center_of_pressure_m,
-        );
-        let drag_x = -0.5 * rho * f.speed * f.u * self.area_m2 * dcd;
-        lift + Wrench::at(Vector3::new(drag_x, 0.0, 0.0), &self.center_of_pressure_m)
+        let speed = (f.u * f.u + f.v_n * f.v_n).sqrt();
+        let drag_x = -0.5 * rho * speed * f.u * self.area_m2 * dcd;
+        let force = (f.q0 * self.area_m2 * dcl) * self.normal + Vector3::new(drag_x, 0.0, 0.0);
+        Wrench::at(force, &self.center_of_pressure_m)
     }
 }

@@ -9,6 +9,7 @@
 //! q0 = rho (u_F^2 + v_n^2) / 2 (the spanwise component v_t does not load a section).
 
 use super::{AirMotion, Wrench};
+use crate::fastmath;
 use crate::fin::FinGeometry;
 use nalgebra::Vector3;
 
@@ -18,8 +19,7 @@ pub struct FinFlow {
     /// Axial and normal air-relative velocity at the reference point (m/s).
     pub u: f64,
     pub v_n: f64,
-    /// Section-plane speed sqrt(u^2 + v_n^2) and dynamic pressure (Pa).
-    pub speed: f64,
+    /// Dynamic pressure rho (u^2 + v_n^2) / 2 (Pa).
     pub q0: f64,
     /// Geometric angle of attack after the stall clamp (rad).
     pub alpha: f64,
@@ -31,6 +31,8 @@ pub struct FinAero {
     /// C_L_alpha / C_l_alpha of Eq. (17).
     pub lift_slope_ratio: f64,
     pub stall_rad: f64,
+    /// tan(stall_rad): beyond |v_n| > tan(stall) |u_F| the incidence is clamped without an atan.
+    pub tan_stall: f64,
     /// C_DF0 times this fin's share of S_F (m^2).
     pub axial_cd_area_m2: f64,
 }
@@ -42,14 +44,16 @@ impl FinAero {
         let u = vl.x;
         let v_n = vl.dot(&self.geom.normal);
         let speed2 = u * u + v_n * v_n;
-        let alpha = v_n.atan2(u.abs()).clamp(-self.stall_rad, self.stall_rad);
-        FinFlow {
-            u,
-            v_n,
-            speed: speed2.sqrt(),
-            q0: 0.5 * rho * speed2,
-            alpha,
-        }
+        let ua = u.abs();
+        // atan2(v_n, |u|) clamped to the stall angle.
+        let alpha = if v_n == 0.0 {
+            0.0
+        } else if v_n.abs() >= ua * self.tan_stall {
+            self.stall_rad.copysign(v_n)
+        } else {
+            fastmath::atan(v_n / ua)
+        };
+        FinFlow { u, v_n, q0: 0.5 * rho * speed2, alpha }
     }
 
     /// Eqs. (19)-(20): the normal force and its rolling, pitching and yawing moments.

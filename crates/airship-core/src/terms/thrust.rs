@@ -31,9 +31,19 @@ impl Thruster {
     /// thrust line upwards: direction (cos mu, 0, -sin mu)).
     #[inline]
     pub fn eval(&self, thrust_cmd_n: f64, vector_cmd_rad: f64) -> Wrench {
+        self.eval_with(thrust_cmd_n, self.vector_angle(vector_cmd_rad).sin_cos())
+    }
+
+    /// The vectoring angle this thruster takes for a command (clamped to its range).
+    #[inline]
+    pub fn vector_angle(&self, vector_cmd_rad: f64) -> f64 {
+        vector_cmd_rad.clamp(self.vector_min_rad, self.vector_max_rad)
+    }
+
+    /// As [`Thruster::eval`] with (sin, cos) of the clamped vectoring angle given.
+    #[inline]
+    pub fn eval_with(&self, thrust_cmd_n: f64, (s, c): (f64, f64)) -> Wrench {
         let t = (self.share * thrust_cmd_n).clamp(0.0, self.max_thrust_n);
-        let mu = vector_cmd_rad.clamp(self.vector_min_rad, self.vector_max_rad);
-        let (s, c) = mu.sin_cos();
         Wrench::at(Vector3::new(t * c, 0.0, -t * s), &self.position_m)
     }
 }
