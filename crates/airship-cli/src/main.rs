@@ -243,8 +243,24 @@ fn run(cli: Cli) -> Result<(), InputError> {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::model::aero(&m, speed, &alpha_sweep.0, json)
         }
-        Command::Simulate { scenario, out, duration, integrator, step, tolerance, no_output, json } => {
-            let opts = commands::flight::SimOptions { duration_s: duration, step_s: step, integrator, tolerance, no_output, json };
+        Command::Simulate {
+            scenario,
+            out,
+            duration,
+            integrator,
+            step,
+            tolerance,
+            no_output,
+            json,
+        } => {
+            let opts = commands::flight::SimOptions {
+                duration_s: duration,
+                step_s: step,
+                integrator,
+                tolerance,
+                no_output,
+                json,
+            };
             commands::flight::simulate_cmd(scenario.as_deref(), &out, &opts)
         }
         Command::Trim {

@@ -239,18 +239,39 @@ impl Model {
             q.w * q.w - q.i * q.i - q.j * q.j + q.k * q.k,
         );
         let wind_b = self.wind_body(s);
-        let air = AirMotion { v_air: s.velocity_m_s - wind_b, omega: s.omega_rad_s };
+        let air = AirMotion {
+            v_air: s.velocity_m_s - wind_b,
+            omega: s.omega_rad_s,
+        };
         let rho = self.rho;
         let cmd = u.surfaces();
-        sink.add(Term::Gravity, gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down));
-        sink.add(Term::Buoyancy, gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down));
+        sink.add(
+            Term::Gravity,
+            gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
+        );
+        sink.add(
+            Term::Buoyancy,
+            gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
+        );
         sink.add(
             Term::Inertial,
-            inertia::inertial(self.mass_kg, &self.cg_m, &self.inertia_cv, &s.velocity_m_s, &s.omega_rad_s),
+            inertia::inertial(
+                self.mass_kg,
+                &self.cg_m,
+                &self.inertia_cv,
+                &s.velocity_m_s,
+                &s.omega_rad_s,
+            ),
         );
-        sink.add(Term::AddedMassCoupling, added_mass::coupling(&self.added_mass_blocks, &air));
+        sink.add(
+            Term::AddedMassCoupling,
+            added_mass::coupling(&self.added_mass_blocks, &air),
+        );
         if wind_b != Vector3::zeros() {
-            sink.add(Term::AddedMassWind, added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b));
+            sink.add(
+                Term::AddedMassWind,
+                added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b),
+            );
         }
         sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
         for fin in &self.fins {
@@ -265,7 +286,10 @@ impl Model {
                 }
             }
         }
-        sink.add(Term::AxialDragHull, axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x));
+        sink.add(
+            Term::AxialDragHull,
+            axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
+        );
         // Thrusters usually share one vectoring range: reuse the last sine and cosine.
         let mut last_mu = f64::NAN;
         let mut sc = (0.0, 1.0);

@@ -26,7 +26,11 @@ pub fn atan(x: f64) -> f64 {
     let (y0, t, more) = if a > T3P8 {
         (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
     } else if a > 0.66 {
-        (std::f64::consts::FRAC_PI_4, (a - 1.0) / (a + 1.0), 0.5 * MOREBITS)
+        (
+            std::f64::consts::FRAC_PI_4,
+            (a - 1.0) / (a + 1.0),
+            0.5 * MOREBITS,
+        )
     } else {
         (0.0, a, 0.0)
     };

@@ -388,7 +388,11 @@ pub struct SimOptions {
 }
 
 fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
-    let bad = |flag: &str| InputError(format!("--{flag}: must be a finite number greater than zero"));
+    let bad = |flag: &str| {
+        InputError(format!(
+            "--{flag}: must be a finite number greater than zero"
+        ))
+    };
     let step = match o.step_s {
         Some(h) if !(h.is_finite() && h > 0.0) => return Err(bad("step")),
         Some(h) => h,
@@ -398,7 +402,9 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
         },
     };
     let tol = match (o.tolerance, sc.integrator) {
-        (Some(t), _) if !(t.is_finite() && t > 0.0 && t < 1.0) => return Err(InputError("--tolerance: must lie in (0, 1)".into())),
+        (Some(t), _) if !(t.is_finite() && t > 0.0 && t < 1.0) => {
+            return Err(InputError("--tolerance: must lie in (0, 1)".into()))
+        }
         (Some(t), _) => t,
         (None, sim::Integrator::Adaptive { rtol, .. }) => rtol,
         (None, _) => 1e-8,
@@ -409,7 +415,11 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
     });
     sc.integrator = match kind {
         scenario::IntegratorKind::Rk4 => sim::Integrator::Rk4 { step_s: step },
-        scenario::IntegratorKind::Adaptive => sim::Integrator::Adaptive { rtol: tol, atol: tol, max_step_s: step },
+        scenario::IntegratorKind::Adaptive => sim::Integrator::Adaptive {
+            rtol: tol,
+            atol: tol,
+            max_step_s: step,
+        },
     };
     if o.step_s.is_some() && sc.spec.output_interval_s.is_none() {
         sc.output_interval_s = step;
@@ -452,10 +462,17 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
     if opts.no_output {
         let mut last = tr.state;
         let t0 = std::time::Instant::now();
-        let stats = sim::simulate(&m, &tr.state, &sc.plan, sc.integrator, sc.duration_s, |_, s, _| {
-            last = *s;
-            true
-        })
+        let stats = sim::simulate(
+            &m,
+            &tr.state,
+            &sc.plan,
+            sc.integrator,
+            sc.duration_s,
+            |_, s, _| {
+                last = *s;
+                true
+            },
+        )
         .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
         let wall = t0.elapsed().as_secs_f64();
         let v = json!({

@@ -53,7 +53,12 @@ impl FinAero {
         } else {
             fastmath::atan(v_n / ua)
         };
-        FinFlow { u, v_n, q0: 0.5 * rho * speed2, alpha }
+        FinFlow {
+            u,
+            v_n,
+            q0: 0.5 * rho * speed2,
+            alpha,
+        }
     }
 
     /// Eqs. (19)-(20): the normal force and its rolling, pitching and yawing moments.
