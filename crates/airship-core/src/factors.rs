@@ -44,6 +44,13 @@ fn columns(text: &str) -> (Vec<f64>, Vec<f64>) {
     )
 }
 
+/// A two-column table parsed once, on first use.
+type Table = std::sync::OnceLock<(Vec<f64>, Vec<f64>)>;
+
+fn table<'a>(cell: &'a Table, text: &str) -> &'a (Vec<f64>, Vec<f64>) {
+    cell.get_or_init(|| columns(text))
+}
+
 /// Lamb's added-mass factors of a prolate spheroid (the paper's Fig. 2, Eq. 8).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LambFactors {
@@ -81,8 +88,9 @@ pub fn lamb(fineness: f64) -> LambFactors {
 /// Jorgensen, NASA TR R-474 (1977) Fig. 2, digitised (see data/crossflow_eta.csv); clamped outside
 /// L/D 1.46..39.
 pub fn crossflow_eta(fineness: f64) -> f64 {
-    let (x, y) = columns(include_str!("../data/crossflow_eta.csv"));
-    interp_clamped(&x, &y, fineness)
+    static T: Table = Table::new();
+    let (x, y) = table(&T, include_str!("../data/crossflow_eta.csv"));
+    interp_clamped(x, y, fineness)
 }
 
 /// 3-D efficiency of a thin plate's added mass vs its aspect ratio long/short side (used for the
@@ -91,20 +99,22 @@ pub fn crossflow_eta(fineness: f64) -> f64 {
 /// 1/AR to the strip-theory limit 1 at AR -> infinity.
 pub fn plate_added_mass_efficiency(aspect: f64) -> f64 {
     let a = if aspect < 1.0 { 1.0 / aspect } else { aspect };
-    let (x, y) = columns(include_str!("../data/plate_added_mass_3d.csv"));
+    static T: Table = Table::new();
+    let (x, y) = table(&T, include_str!("../data/plate_added_mass_3d.csv"));
     let last = x.len() - 1;
     if a > x[last] {
         let t = x[last] / a; // 1 at the table end, 0 at infinity
         return 1.0 - t * (1.0 - y[last]);
     }
-    interp_clamped(&x, &y, a)
+    interp_clamped(x, y, a)
 }
 
 /// Body-fin roll factor k44 vs R/b for a cruciform section (the paper's Fig. 4, Eq. 9).
 /// Exact 2-D potential theory (data/k44_cruciform.csv, Bryson's approach).
 pub fn k44(r_over_b: f64) -> f64 {
-    let (x, y) = columns(include_str!("../data/k44_cruciform.csv"));
-    interp_clamped(&x, &y, r_over_b)
+    static T: Table = Table::new();
+    let (x, y) = table(&T, include_str!("../data/k44_cruciform.csv"));
+    interp_clamped(x, y, r_over_b)
 }
 
 /// theta_f of Eq. (25): acos(2 c_f/c - 1).

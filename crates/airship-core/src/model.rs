@@ -127,6 +127,7 @@ impl Model {
         let total_fin_area: f64 = geoms.iter().map(|g| g.area_m2).sum();
         let fin_ref_area = ae.fin_drag_area_m2.unwrap_or(total_fin_area);
 
+        let mut downwash_cache: Vec<(String, DownwashGeometry)> = Vec::new();
         let fins = spec
             .fins
             .iter()
@@ -167,7 +168,27 @@ impl Model {
                 } else {
                     0.0
                 };
-                let downwash = DownwashGeometry::new(&geom, &hull);
+                // The downwash integral depends only on the planform and its station, not on the roll
+                // angle: fins of a symmetric tail share it.
+                let key = format!(
+                    "{:?}",
+                    (
+                        fs.root_chord_m,
+                        fs.tip_chord_m,
+                        fs.span_m,
+                        fs.root_le_station_m,
+                        fs.le_sweep_deg,
+                        &fs.chordwise
+                    )
+                );
+                let downwash = match downwash_cache.iter().find(|(k, _)| *k == key) {
+                    Some((_, d)) => *d,
+                    None => {
+                        let d = DownwashGeometry::new(&geom, &hull);
+                        downwash_cache.push((key, d));
+                        d
+                    }
+                };
                 FinModel {
                     aero: FinAero {
                         lift_slope_ratio: kappa,

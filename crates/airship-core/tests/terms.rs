@@ -627,3 +627,53 @@ fn every_term_is_finite_at_hover_and_in_reverse_flight() {
         }
     }
 }
+
+#[test]
+fn summed_and_itemised_evaluations_agree() {
+    // The integrators use the summed sink, `airship forces` the itemised one: same code path,
+    // so the totals must agree to rounding.
+    let m = common::skyship();
+    let s = State {
+        velocity_m_s: Vector3::new(11.0, -1.2, 2.1),
+        omega_rad_s: Vector3::new(0.03, -0.02, 0.05),
+        attitude: UnitQuaternion::from_euler_angles(0.1, -0.2, 1.0),
+        ..State::rest()
+    };
+    let u = Inputs {
+        elevator_rad: 0.1,
+        rudder_rad: -0.2,
+        aileron_rad: 0.05,
+        thrust_n: 3000.0,
+        vectoring_rad: 0.3,
+        ..Default::default()
+    };
+    let a = m.terms(&s, &u).total().to_vector();
+    let b = m.total_wrench(&s, &u).to_vector();
+    assert!((a - b).norm() <= 1e-12 * a.norm(), "{a} vs {b}");
+}
+
+#[test]
+fn fin_incidence_is_atan2_clamped_at_stall() {
+    let m = common::skyship();
+    let f = &m.fins[2];
+    for (u, w, v) in [
+        (10.0, 1.0, 0.5),
+        (-3.0, 0.2, -2.0),
+        (0.0, 1.0, 0.0),
+        (5.0, -40.0, 3.0),
+        (1e-9, 0.0, 1e-12),
+    ] {
+        let a = air([u, v, w], [0.0, 0.01, -0.02]);
+        let flow = f.aero.flow(1.225, &a);
+        let vl = a.at(&f.aero.geom.reference_point_m);
+        let want = vl
+            .dot(&f.aero.geom.normal)
+            .atan2(vl.x.abs())
+            .clamp(-f.aero.stall_rad, f.aero.stall_rad);
+        assert!(
+            (flow.alpha - want).abs() < 1e-15,
+            "{u} {v} {w}: {} vs {want}",
+            flow.alpha
+        );
+    }
+}
