@@ -177,6 +177,23 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Run many scenarios, or one scenario over a table of vehicle-parameter variations (e.g. a
+    /// Monte-Carlo dispersion), in parallel on all cores; writes DIR/batch_summary.csv.
+    Batch {
+        /// Scenario files or built-in names (default: the elevator doublet).
+        scenarios: Vec<String>,
+        /// CSV: optional `run` column, then dotted vehicle fields (mass.total_kg, mass.cg_m[2],
+        /// fins[*].stall_angle_deg, ...), one row of values per run.
+        #[arg(long)]
+        variations: Option<String>,
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
 }
 
 fn parse_aids(names: &[String]) -> Result<Vec<TrimVar>, InputError> {
@@ -263,6 +280,13 @@ fn run(cli: Cli) -> Result<(), InputError> {
             };
             commands::flight::simulate_cmd(scenario.as_deref(), &out, &opts)
         }
+        Command::Batch {
+            scenarios,
+            variations,
+            duration,
+            threads,
+            out,
+        } => commands::batch::batch_cmd(&scenarios, variations.as_deref(), duration, threads, &out),
         Command::Trim {
             vehicle,
             speed,

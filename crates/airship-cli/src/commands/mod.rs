@@ -1,3 +1,4 @@
+pub mod batch;
 pub mod flight;
 pub mod linear;
 pub mod model;

@@ -1,0 +1,346 @@
+//! `batch`: many scenarios, or one scenario over a table of parameter variations, in parallel
+//! across all cores, summarised in one CSV.
+
+use crate::files::{ensure_dir, write_atomic};
+use crate::input::{self, InputError};
+use crate::scenario::{self, Scenario};
+use airship_core::sim;
+use airship_core::{Model, State, VehicleSpec};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// One run: a scenario and the vehicle-field overrides to apply (dotted paths).
+pub struct Job {
+    pub id: String,
+    pub scenario: usize,
+    pub overrides: Vec<(String, f64)>,
+}
+
+/// What one run gives.
+#[derive(Debug, Clone, Default)]
+pub struct RunSummary {
+    pub id: String,
+    pub scenario: String,
+    pub status: String,
+    pub trim_thrust_n: f64,
+    pub trim_elevator_deg: f64,
+    pub final_airspeed_m_s: f64,
+    pub final_theta_deg: f64,
+    pub final_phi_deg: f64,
+    pub final_psi_deg: f64,
+    pub max_abs_q_deg_s: f64,
+    pub max_abs_r_deg_s: f64,
+    pub max_abs_phi_deg: f64,
+    pub max_abs_theta_deg: f64,
+    pub final_north_m: f64,
+    pub final_east_m: f64,
+    pub final_down_m: f64,
+}
+
+const HEADER: &str = "run,scenario,status,trim_thrust_n,trim_elevator_deg,final_airspeed_m_s,final_theta_deg,final_phi_deg,final_psi_deg,\
+max_abs_q_deg_s,max_abs_r_deg_s,max_abs_phi_deg,max_abs_theta_deg,final_north_m,final_east_m,final_down_m";
+
+/// Set a dotted path (`mass.cg_m[2]`, `fins[*].stall_angle_deg`) in a TOML value.
+pub fn set_path(v: &mut toml::Value, path: &str, x: f64) -> Result<(), String> {
+    let (head, rest) = match path.find('.') {
+        Some(i) => (&path[..i], Some(&path[i + 1..])),
+        None => (path, None),
+    };
+    let (key, index) = match head.find('[') {
+        Some(i) if head.ends_with(']') => (&head[..i], Some(&head[i + 1..head.len() - 1])),
+        _ => (head, None),
+    };
+    let table = v
+        .as_table_mut()
+        .ok_or_else(|| format!("`{path}`: not a table"))?;
+    let child = table
+        .get_mut(key)
+        .ok_or_else(|| format!("`{key}` is not a field here"))?;
+    let leaf = |c: &mut toml::Value| -> Result<(), String> {
+        match rest {
+            Some(r) => set_path(c, r, x),
+            None => {
+                if !(c.is_float() || c.is_integer()) {
+                    return Err(format!("`{key}` is not a number"));
+                }
+                *c = toml::Value::Float(x);
+                Ok(())
+            }
+        }
+    };
+    match index {
+        None => leaf(child),
+        Some(ix) => {
+            let arr = child
+                .as_array_mut()
+                .ok_or_else(|| format!("`{key}` is not an array"))?;
+            if ix == "*" {
+                arr.iter_mut().try_for_each(leaf)
+            } else {
+                let i: usize = ix.parse().map_err(|_| format!("`{head}`: bad index"))?;
+                let n = arr.len();
+                leaf(
+                    arr.get_mut(i)
+                        .ok_or_else(|| format!("`{head}`: index {i} out of range (length {n})"))?,
+                )
+            }
+        }
+    }
+}
+
+/// Read a variations table: a header of `run` (optional) and dotted vehicle-field paths, then
+/// one numeric row per run. Errors name the file, line and column.
+pub fn load_variations(path: &str) -> Result<Vec<(String, Vec<(String, f64)>)>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{path}: cannot read variations CSV: {e}"))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| format!("{path}: the variations CSV is empty"))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let run_col = names.iter().position(|n| *n == "run");
+    let mut out = Vec::new();
+    for (i, l) in lines {
+        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            return Err(format!(
+                "{path}: line {}: {} values, the header has {} columns",
+                i + 1,
+                cells.len(),
+                names.len()
+            ));
+        }
+        let mut ov = Vec::new();
+        for (j, c) in cells.iter().enumerate() {
+            if Some(j) == run_col {
+                continue;
+            }
+            let v: f64 = c.parse().map_err(|_| {
+                format!(
+                    "{path}: line {}, column {} (`{}`): `{c}` is not a number",
+                    i + 1,
+                    j + 1,
+                    names[j]
+                )
+            })?;
+            if !v.is_finite() {
+                return Err(format!(
+                    "{path}: line {}, column {} (`{}`): must be finite",
+                    i + 1,
+                    j + 1,
+                    names[j]
+                ));
+            }
+            ov.push((names[j].to_string(), v));
+        }
+        let id = run_col
+            .map(|k| cells[k].to_string())
+            .unwrap_or_else(|| (out.len() + 1).to_string());
+        out.push((id, ov));
+    }
+    if out.is_empty() {
+        return Err(format!("{path}: the variations CSV has no rows"));
+    }
+    Ok(out)
+}
+
+fn run_one(sc: &Scenario, job: &Job) -> RunSummary {
+    let mut r = RunSummary {
+        id: job.id.clone(),
+        scenario: sc.spec.name.clone(),
+        ..Default::default()
+    };
+    match fly(sc, job, &mut r) {
+        Ok(()) => r.status = "ok".into(),
+        Err(e) => r.status = e.replace(',', ";").replace('\n', " "),
+    }
+    r
+}
+
+fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
+    let mut value: toml::Value =
+        toml::from_str(&sc.vehicle_source.text).map_err(|e| e.to_string())?;
+    for (p, x) in &job.overrides {
+        set_path(&mut value, p, *x).map_err(|e| format!("override {p}: {e}"))?;
+    }
+    let mut spec: VehicleSpec = value
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())?;
+    if let Some(w) = sc.spec.wind_ned_m_s {
+        spec.environment.wind_ned_m_s = w;
+    }
+    let m = Model::new(&spec).map_err(|e| e.to_string())?;
+    let tr = crate::commands::flight::trim_level(
+        &m,
+        sc.spec.trim.speed_m_s,
+        sc.spec.trim.climb_deg.to_radians(),
+        &sc.aids,
+    )
+    .map_err(|e| e.to_string())?;
+    r.trim_thrust_n = tr.inputs.thrust_n;
+    r.trim_elevator_deg = tr.inputs.elevator_rad.to_degrees();
+    let plan = sim::InputPlan {
+        base: tr.inputs,
+        ..sc.plan.clone()
+    };
+    let mut last: State = tr.state;
+    sim::simulate(
+        &m,
+        &tr.state,
+        &plan,
+        sc.integrator,
+        sc.duration_s,
+        |_, s, _| {
+            let (phi, theta, _) = s.euler();
+            r.max_abs_q_deg_s = r.max_abs_q_deg_s.max(s.omega_rad_s.y.abs().to_degrees());
+            r.max_abs_r_deg_s = r.max_abs_r_deg_s.max(s.omega_rad_s.z.abs().to_degrees());
+            r.max_abs_phi_deg = r.max_abs_phi_deg.max(phi.abs().to_degrees());
+            r.max_abs_theta_deg = r.max_abs_theta_deg.max(theta.abs().to_degrees());
+            last = *s;
+            true
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let (phi, theta, psi) = last.euler();
+    r.final_airspeed_m_s = (last.velocity_m_s - m.wind_body(&last)).norm();
+    r.final_theta_deg = theta.to_degrees();
+    r.final_phi_deg = phi.to_degrees();
+    r.final_psi_deg = psi.to_degrees();
+    r.final_north_m = last.position_ned_m.x;
+    r.final_east_m = last.position_ned_m.y;
+    r.final_down_m = last.position_ned_m.z;
+    Ok(())
+}
+
+/// Run every job on the current rayon pool; results in job order.
+pub fn run_jobs(scenarios: &[Scenario], jobs: &[Job]) -> Vec<RunSummary> {
+    jobs.par_iter()
+        .map(|j| run_one(&scenarios[j.scenario], j))
+        .collect()
+}
+
+pub fn summary_csv(rows: &[RunSummary]) -> String {
+    let mut s = String::from(HEADER);
+    s.push('\n');
+    let mut b = ryu::Buffer::new();
+    for r in rows {
+        s += &format!("{},{},{}", r.id, r.scenario, r.status);
+        for x in [
+            r.trim_thrust_n,
+            r.trim_elevator_deg,
+            r.final_airspeed_m_s,
+            r.final_theta_deg,
+            r.final_phi_deg,
+            r.final_psi_deg,
+            r.max_abs_q_deg_s,
+            r.max_abs_r_deg_s,
+            r.max_abs_phi_deg,
+            r.max_abs_theta_deg,
+            r.final_north_m,
+            r.final_east_m,
+            r.final_down_m,
+        ] {
+            s.push(',');
+            s.push_str(b.format(x));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Load scenarios and build the job list: every scenario once, or the first scenario over every
+/// row of the variations table. Every file is checked before anything runs.
+pub fn prepare(
+    scenario_args: &[String],
+    variations: Option<&str>,
+    duration: Option<f64>,
+) -> Result<(Vec<Scenario>, Vec<Job>), InputError> {
+    let names: Vec<Option<&str>> = if scenario_args.is_empty() {
+        vec![None]
+    } else {
+        scenario_args.iter().map(|s| Some(s.as_str())).collect()
+    };
+    let mut scenarios = Vec::new();
+    for n in names {
+        let sc = scenario::load(n, duration)?;
+        if sc.rudders_deg.is_some() {
+            return Err(InputError(format!(
+                "scenario {}: a turn sweep cannot be batched; use `airship turn`",
+                sc.spec.name
+            )));
+        }
+        // Check the vehicle once here so a bad file fails before any run.
+        let v: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
+        Model::new(&v).map_err(|e| input::spec_error(&sc.vehicle_source, &e))?;
+        scenarios.push(sc);
+    }
+    let jobs = match variations {
+        None => (0..scenarios.len())
+            .map(|i| Job {
+                id: (i + 1).to_string(),
+                scenario: i,
+                overrides: vec![],
+            })
+            .collect(),
+        Some(path) => {
+            if scenarios.len() != 1 {
+                return Err(InputError("--variations applies to one scenario".into()));
+            }
+            let rows = load_variations(path)?;
+            // Check every path against the vehicle before running anything.
+            let base: toml::Value = toml::from_str(&scenarios[0].vehicle_source.text)
+                .map_err(|e| InputError(e.to_string()))?;
+            for (p, _) in &rows[0].1 {
+                let mut probe = base.clone();
+                set_path(&mut probe, p, 1.0)
+                    .map_err(|e| InputError(format!("{path}: column `{p}`: {e}")))?;
+            }
+            rows.into_iter()
+                .map(|(id, ov)| Job {
+                    id,
+                    scenario: 0,
+                    overrides: ov,
+                })
+                .collect()
+        }
+    };
+    Ok((scenarios, jobs))
+}
+
+pub fn batch_cmd(
+    scenario_args: &[String],
+    variations: Option<&str>,
+    duration: Option<f64>,
+    threads: Option<usize>,
+    out: &Path,
+) -> Result<(), InputError> {
+    let (scenarios, jobs) = prepare(scenario_args, variations, duration)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| InputError(format!("--threads: {e}")))?;
+    let t0 = std::time::Instant::now();
+    let rows = pool.install(|| run_jobs(&scenarios, &jobs));
+    let wall = t0.elapsed().as_secs_f64();
+    ensure_dir(out)?;
+    let path = write_atomic(
+        &out.join("batch_summary.csv"),
+        summary_csv(&rows).as_bytes(),
+    )?;
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    println!(
+        "{} runs on {} threads in {:.3} s ({} failed)",
+        rows.len(),
+        pool.current_num_threads(),
+        wall,
+        failed
+    );
+    for r in rows.iter().filter(|r| r.status != "ok") {
+        eprintln!("warning: run {}: {}", r.id, r.status);
+    }
+    println!("wrote {}", path.display());
+    Ok(())
+}
