@@ -255,3 +255,69 @@ pub struct Sweep(pub Vec<f64>);
 pub fn parse_sweep(s: &str) -> Result<Sweep, String> {
     parse_range(s).map(Sweep)
 }
+
+/// A CSV file: a header and rows, comment (`#`) and blank lines skipped, every row as wide as the
+/// header. Line numbers are kept for messages.
+pub struct Csv {
+    pub path: String,
+    pub names: Vec<String>,
+    pub header_line: usize,
+    /// (1-based line, cells)
+    pub rows: Vec<(usize, Vec<String>)>,
+}
+
+impl Csv {
+    pub fn read(path: &str, what: &str) -> Result<Csv, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{path}: cannot read {what}: {e}"))?;
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        let (h, header) = lines
+            .next()
+            .ok_or_else(|| format!("{path}: the {what} is empty"))?;
+        let names: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+        let mut rows = Vec::new();
+        for (i, l) in lines {
+            let cells: Vec<String> = l.split(',').map(|c| c.trim().to_string()).collect();
+            if cells.len() != names.len() {
+                return Err(format!(
+                    "{path}: line {}: {} values, the header has {} columns",
+                    i + 1,
+                    cells.len(),
+                    names.len()
+                ));
+            }
+            rows.push((i + 1, cells));
+        }
+        if rows.is_empty() {
+            return Err(format!("{path}: the {what} has no rows"));
+        }
+        Ok(Csv {
+            path: path.to_string(),
+            names,
+            header_line: h + 1,
+            rows,
+        })
+    }
+
+    /// The finite number in row `r`, column `j`, or an error naming the file, line and column.
+    pub fn number(&self, r: usize, j: usize) -> Result<f64, String> {
+        let (line, cells) = &self.rows[r];
+        let at = format!(
+            "{}: line {line}, column {} (`{}`)",
+            self.path,
+            j + 1,
+            self.names[j]
+        );
+        let v: f64 = cells[j]
+            .parse()
+            .map_err(|_| format!("{at}: `{}` is not a number", cells[j]))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{at}: must be finite, got {v}"))
+        }
+    }
+}

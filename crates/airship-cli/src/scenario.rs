@@ -201,6 +201,21 @@ fn positive(src: &Source, field: &str, v: f64) -> Result<f64, InputError> {
     }
 }
 
+/// A signal's [start_s, end_s]: both finite, the end after the start.
+fn window(
+    src: &Source,
+    p: &dyn Fn(&str) -> String,
+    start_s: f64,
+    end_s: f64,
+) -> Result<(), InputError> {
+    finite(src, &p("start_s"), start_s)?;
+    if end_s.is_finite() && end_s > start_s {
+        Ok(())
+    } else {
+        Err(err(src, &p("end_s"), "must be a finite time after start_s"))
+    }
+}
+
 /// Read, parse and check a scenario; `duration_override` replaces the file's duration.
 pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenario, InputError> {
     let src = input::read_source(
@@ -332,14 +347,7 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
                 end_s,
                 value,
             } => {
-                finite(&src, &p("start_s"), start_s)?;
-                if !(end_s.is_finite() && end_s > start_s) {
-                    return Err(err(
-                        &src,
-                        &p("end_s"),
-                        "must be a finite time after start_s",
-                    ));
-                }
+                window(&src, &p, start_s, end_s)?;
                 (
                     command,
                     Shape::Ramp {
@@ -370,14 +378,7 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
                 f1_hz,
                 amplitude,
             } => {
-                finite(&src, &p("start_s"), start_s)?;
-                if !(end_s.is_finite() && end_s > start_s) {
-                    return Err(err(
-                        &src,
-                        &p("end_s"),
-                        "must be a finite time after start_s",
-                    ));
-                }
+                window(&src, &p, start_s, end_s)?;
                 (
                     command,
                     Shape::SineSweep {
@@ -428,84 +429,42 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
 /// Read a schedule CSV: header `time_s,<command>,...`, numeric rows, strictly increasing time.
 /// Errors name the file, line and column.
 pub fn load_schedule(path: &str) -> Result<Schedule, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{path}: cannot read schedule CSV: {e}"))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (hline, header) = lines
-        .next()
-        .ok_or_else(|| format!("{path}: the schedule CSV is empty"))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let tcol = names.iter().position(|n| *n == "time_s").ok_or_else(|| {
-        format!(
-            "{path}: line {}: no `time_s` column in the header",
-            hline + 1
-        )
-    })?;
+    let csv = input::Csv::read(path, "schedule CSV")?;
+    let h = csv.header_line;
+    let tcol = csv
+        .names
+        .iter()
+        .position(|n| n == "time_s")
+        .ok_or_else(|| format!("{path}: line {h}: no `time_s` column in the header"))?;
     let mut cols = Vec::new();
-    for (j, n) in names.iter().enumerate() {
-        if j == tcol {
-            continue;
-        }
+    for (j, n) in csv.names.iter().enumerate().filter(|(j, _)| *j != tcol) {
         let c = CommandName::parse(n).ok_or_else(|| {
-            format!("{path}: line {}: column {} `{n}` is not a command (elevator_deg, rudder_deg, aileron_deg, thrust_n, vectoring_deg)", hline + 1, j + 1)
+            format!("{path}: line {h}: column {} `{n}` is not a command (elevator_deg, rudder_deg, aileron_deg, thrust_n, vectoring_deg)", j + 1)
         })?;
         cols.push((j, c));
     }
     if cols.is_empty() {
         return Err(format!(
-            "{path}: line {}: no command column besides time_s",
-            hline + 1
+            "{path}: line {h}: no command column besides time_s"
         ));
     }
-    let mut time = Vec::new();
+    let mut time: Vec<f64> = Vec::new();
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
-    for (i, l) in lines {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            return Err(format!(
-                "{path}: line {}: {} values, the header has {} columns",
-                i + 1,
-                cells.len(),
-                names.len()
-            ));
-        }
-        let num = |j: usize| -> Result<f64, String> {
-            let v: f64 = cells[j].parse().map_err(|_| {
-                format!(
-                    "{path}: line {}, column {} (`{}`): `{}` is not a number",
-                    i + 1,
-                    j + 1,
-                    names[j],
-                    cells[j]
-                )
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(format!(
-                    "{path}: line {}, column {} (`{}`): must be finite, got {v}",
-                    i + 1,
-                    j + 1,
-                    names[j]
-                ))
-            }
-        };
-        let t = num(tcol)?;
+    for r in 0..csv.rows.len() {
+        let t = csv.number(r, tcol)?;
         if let Some(&last) = time.last() {
             if t <= last {
-                return Err(format!("{path}: line {}, column {} (`time_s`): time {t} is not after the previous {last} (times must increase)", i + 1, tcol + 1));
+                return Err(format!(
+                    "{path}: line {}, column {} (`time_s`): time {t} is not after the previous {last} (times must increase)",
+                    csv.rows[r].0,
+                    tcol + 1
+                ));
             }
         }
         time.push(t);
         for (k, (j, c)) in cols.iter().enumerate() {
-            values[k].push(num(*j)? * c.to_si());
+            values[k].push(csv.number(r, *j)? * c.to_si());
         }
-    }
-    if time.is_empty() {
-        return Err(format!("{path}: the schedule CSV has no rows"));
     }
     Ok(Schedule {
         time_s: time,

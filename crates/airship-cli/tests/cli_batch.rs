@@ -1,19 +1,6 @@
 //! `batch` from the outside: parallel runs agree with serial ones; bad tables are refused.
-use std::path::Path;
-use std::process::Command;
-
-fn airship_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airship"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::airship_in;
 
 const TABLE: &str = "run,mass.total_kg,mass.cg_m[2],fins[*].stall_angle_deg\na,6309,5.18,25\nb,6400,5.0,22\nc,6200,5.4,28\nd,6309,4.0,25\n";
 

@@ -1,19 +1,6 @@
 //! Flight commands from the outside: outputs, repeatability, and bad scenario input.
-use std::path::Path;
-use std::process::Command;
-
-fn airship_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airship"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::airship_in;
 
 const DOUBLET: &str = include_str!("../../../scenarios/elevator_doublet.toml");
 

@@ -1,25 +1,7 @@
 //! Linear-analysis commands from the outside: keys, exports, and bad arguments.
-use std::path::Path;
-use std::process::Command;
-
-fn airship_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airship"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let (c, out, e) = airship_in(dir, args);
-    assert_eq!(c, 0, "{e}");
-    serde_json::from_str(&out).expect("JSON")
-}
+mod common;
+use common::airship_in;
+use common::json_in as json;
 
 fn numbers(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()

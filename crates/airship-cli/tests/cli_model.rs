@@ -1,22 +1,13 @@
 //! The model commands from the outside: JSON keys the issue promises, and bad input.
-use std::process::Command;
+mod common;
+use std::path::Path;
 
 fn airship(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airship"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
+    common::airship_in(Path::new("."), args)
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = airship(args);
-    assert_eq!(code, 0, "{err}");
-    serde_json::from_str(&out).expect("one JSON object on stdout")
+    common::json_in(Path::new("."), args)
 }
 
 const SKYSHIP: &str = include_str!("../../../vehicles/skyship500.toml");

@@ -56,19 +56,8 @@ fn benches(c: &mut Criterion) {
     let (s0, plan) = doublet(&m);
     c.bench_function("flight_100s_rk4_100hz_no_samples", |b| {
         b.iter(|| {
-            let mut last = s0;
-            sim::simulate(
-                &m,
-                &s0,
-                &plan,
-                Integrator::Rk4 { step_s: 0.01 },
-                100.0,
-                |_, s, _| {
-                    last = *s;
-                    true
-                },
-            )
-            .unwrap();
+            let (last, _) =
+                sim::fly(&m, &s0, &plan, Integrator::Rk4 { step_s: 0.01 }, 100.0).unwrap();
             black_box(last)
         })
     });

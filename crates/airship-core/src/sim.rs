@@ -356,6 +356,22 @@ pub fn simulate(
     Ok(stats)
 }
 
+/// Fly a plan and return only the final state (and the integrator's statistics).
+pub fn fly(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+) -> Result<(State, SimStats), SimError> {
+    let mut last = *initial;
+    let stats = simulate(m, initial, plan, integrator, duration_s, |_, s, _| {
+        last = *s;
+        true
+    })?;
+    Ok((last, stats))
+}
+
 // Dormand-Prince 5(4) tableau.
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [

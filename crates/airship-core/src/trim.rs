@@ -86,6 +86,19 @@ pub struct TrimRequest {
 /// authority, so thrust magnitude and vectoring balance the static heaviness instead.
 pub const HOVER_SPEED_M_S: f64 = 0.5;
 
+/// The unknowns of a trim in forward flight.
+fn forward_flight_unknowns() -> Vec<TrimVar> {
+    vec![
+        TrimVar::Alpha,
+        TrimVar::Beta,
+        TrimVar::Theta,
+        TrimVar::Phi,
+        TrimVar::Thrust,
+        TrimVar::Elevator,
+        TrimVar::Rudder,
+    ]
+}
+
 impl TrimRequest {
     /// Steady straight level flight at a speed. In forward flight the unknowns are incidence,
     /// sideslip, pitch, roll, thrust, elevator and rudder; at hover they are pitch, roll, thrust and
@@ -96,15 +109,7 @@ impl TrimRequest {
             climb_rad: 0.0,
             turn_rate_rad_s: 0.0,
             inputs: Inputs::default(),
-            free: vec![
-                TrimVar::Alpha,
-                TrimVar::Beta,
-                TrimVar::Theta,
-                TrimVar::Phi,
-                TrimVar::Thrust,
-                TrimVar::Elevator,
-                TrimVar::Rudder,
-            ],
+            free: forward_flight_unknowns(),
         };
         if speed_m_s < HOVER_SPEED_M_S {
             let heaviness_n = (m.mass_kg - m.displaced_air_kg()) * m.g;
@@ -401,6 +406,10 @@ pub fn trim_from(
 /// Steady turn at a fixed rudder angle: the turn rate is an unknown, speed held by thrust
 /// (the steady state of the paper's Fig. 16).
 pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
+    let mut free = forward_flight_unknowns();
+    // The rudder is given; the turn rate is what it produces.
+    free.retain(|v| *v != TrimVar::Rudder);
+    free.push(TrimVar::TurnRate);
     TrimRequest {
         speed_m_s,
         climb_rad: 0.0,
@@ -409,15 +418,7 @@ pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
             rudder_rad,
             ..Inputs::default()
         },
-        free: vec![
-            TrimVar::Alpha,
-            TrimVar::Beta,
-            TrimVar::Theta,
-            TrimVar::Phi,
-            TrimVar::Thrust,
-            TrimVar::Elevator,
-            TrimVar::TurnRate,
-        ],
+        free,
     }
 }
 

@@ -15,17 +15,12 @@ fn neutral(mut s: airship_core::VehicleSpec) -> Model {
 #[test]
 fn neutrally_buoyant_ship_at_rest_stays_at_rest_for_an_hour() {
     let m = neutral(common::skyship_spec());
-    let mut last = State::rest();
-    let st = sim::simulate(
+    let (last, st) = sim::fly(
         &m,
         &State::rest(),
         &InputPlan::default(),
         Integrator::Rk4 { step_s: 0.1 },
         3600.0,
-        |_, s, _| {
-            last = *s;
-            true
-        },
     )
     .unwrap();
     assert_eq!(st.steps, 36000);
@@ -118,17 +113,12 @@ fn vacuum_body_conserves_energy_and_momentum() {
     let s0 = tumbling();
     let (e0, p0, l0) = energy_momentum(&m, &s0);
     let drift = |h: f64| {
-        let mut last = s0;
-        sim::simulate(
+        let (last, _) = sim::fly(
             &m,
             &s0,
             &InputPlan::default(),
             Integrator::Rk4 { step_s: h },
             60.0,
-            |_, s, _| {
-                last = *s;
-                true
-            },
         )
         .unwrap();
         let (e, p, l) = energy_momentum(&m, &last);
@@ -154,17 +144,12 @@ fn rk4_error_shrinks_sixteen_fold_when_the_step_halves() {
     let m = vacuum();
     let s0 = tumbling();
     let run = |h: f64| {
-        let mut last = s0;
-        sim::simulate(
+        let (last, _) = sim::fly(
             &m,
             &s0,
             &InputPlan::default(),
             Integrator::Rk4 { step_s: h },
             10.0,
-            |_, s, _| {
-                last = *s;
-                true
-            },
         )
         .unwrap();
         sim::to_vector(&last)
@@ -194,12 +179,7 @@ fn adaptive_integrator_matches_rk4_in_flight() {
         ..Default::default()
     };
     let run = |i: Integrator| {
-        let mut last = tr.state;
-        sim::simulate(&m, &tr.state, &plan, i, 30.0, |_, s, _| {
-            last = *s;
-            true
-        })
-        .unwrap();
+        let (last, _) = sim::fly(&m, &tr.state, &plan, i, 30.0).unwrap();
         (sim::to_vector(&last), last)
     };
     let (a, _) = run(Integrator::Rk4 { step_s: 0.01 });
@@ -222,8 +202,7 @@ fn trim_closes_at_hover_and_in_forward_flight_and_holds_for_100_s() {
         assert!(r.max_residual() < 1e-8, "{v}: {:?}", r.residual);
         let air = r.state.velocity_m_s - m.wind_body(&r.state);
         assert!((air.norm() - v).abs() < 1e-12);
-        let mut last = r.state;
-        sim::simulate(
+        let (last, _) = sim::fly(
             &m,
             &r.state,
             &InputPlan {
@@ -232,10 +211,6 @@ fn trim_closes_at_hover_and_in_forward_flight_and_holds_for_100_s() {
             },
             Integrator::Rk4 { step_s: 0.01 },
             100.0,
-            |_, s, _| {
-                last = *s;
-                true
-            },
         )
         .unwrap();
         // Held for 100 s: velocity within 1e-4 m/s and attitude within 1e-4 rad of the trim.
@@ -327,17 +302,12 @@ fn speed_hold_returns_to_the_target_speed() {
         }),
         ..Default::default()
     };
-    let mut last = tr.state;
-    sim::simulate(
+    let (last, _) = sim::fly(
         &m,
         &tr.state,
         &plan,
         Integrator::Rk4 { step_s: 0.02 },
         200.0,
-        |_, s, _| {
-            last = *s;
-            true
-        },
     )
     .unwrap();
     let v = (last.velocity_m_s - m.wind_body(&last)).norm();

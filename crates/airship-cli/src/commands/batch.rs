@@ -91,60 +91,20 @@ pub fn set_path(v: &mut toml::Value, path: &str, x: f64) -> Result<(), String> {
 /// Read a variations table: a header of `run` (optional) and dotted vehicle-field paths, then
 /// one numeric row per run. Errors name the file, line and column.
 pub fn load_variations(path: &str) -> Result<Vec<(String, Vec<(String, f64)>)>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{path}: cannot read variations CSV: {e}"))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| format!("{path}: the variations CSV is empty"))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let run_col = names.iter().position(|n| *n == "run");
-    let mut out = Vec::new();
-    for (i, l) in lines {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            return Err(format!(
-                "{path}: line {}: {} values, the header has {} columns",
-                i + 1,
-                cells.len(),
-                names.len()
-            ));
-        }
-        let mut ov = Vec::new();
-        for (j, c) in cells.iter().enumerate() {
-            if Some(j) == run_col {
-                continue;
-            }
-            let v: f64 = c.parse().map_err(|_| {
-                format!(
-                    "{path}: line {}, column {} (`{}`): `{c}` is not a number",
-                    i + 1,
-                    j + 1,
-                    names[j]
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(format!(
-                    "{path}: line {}, column {} (`{}`): must be finite",
-                    i + 1,
-                    j + 1,
-                    names[j]
-                ));
-            }
-            ov.push((names[j].to_string(), v));
-        }
-        let id = run_col
-            .map(|k| cells[k].to_string())
-            .unwrap_or_else(|| (out.len() + 1).to_string());
-        out.push((id, ov));
-    }
-    if out.is_empty() {
-        return Err(format!("{path}: the variations CSV has no rows"));
-    }
-    Ok(out)
+    let csv = input::Csv::read(path, "variations CSV")?;
+    let run_col = csv.names.iter().position(|n| n == "run");
+    (0..csv.rows.len())
+        .map(|r| {
+            let ov = (0..csv.names.len())
+                .filter(|j| Some(*j) != run_col)
+                .map(|j| Ok((csv.names[j].clone(), csv.number(r, j)?)))
+                .collect::<Result<Vec<_>, String>>()?;
+            let id = run_col
+                .map(|k| csv.rows[r].1[k].clone())
+                .unwrap_or_else(|| (r + 1).to_string());
+            Ok((id, ov))
+        })
+        .collect()
 }
 
 fn run_one(sc: &Scenario, job: &Job) -> RunSummary {

@@ -460,20 +460,9 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
     let tr = trim_level(&m, speed, sc.spec.trim.climb_deg.to_radians(), &sc.aids)?;
     sc.plan.base = tr.inputs;
     if opts.no_output {
-        let mut last = tr.state;
         let t0 = std::time::Instant::now();
-        let stats = sim::simulate(
-            &m,
-            &tr.state,
-            &sc.plan,
-            sc.integrator,
-            sc.duration_s,
-            |_, s, _| {
-                last = *s;
-                true
-            },
-        )
-        .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
+        let (last, stats) = sim::fly(&m, &tr.state, &sc.plan, sc.integrator, sc.duration_s)
+            .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
         let wall = t0.elapsed().as_secs_f64();
         let v = json!({
             "scenario": sc.spec.name, "vehicle": m.spec.name, "duration_s": sc.duration_s,
