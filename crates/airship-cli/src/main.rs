@@ -109,6 +109,9 @@ enum Command {
         /// Climb angle (deg).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         climb: f64,
+        /// Steady turn rate (deg/s, positive turning right); the rudder becomes an unknown.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        turn_rate: f64,
         /// Explicit trim aids the solver may use, comma separated: force_x, force_y, force_z,
         /// moment_x, moment_y, moment_z (reported with the result).
         #[arg(long, value_delimiter = ',')]
@@ -291,17 +294,16 @@ fn run(cli: Cli) -> Result<(), InputError> {
             vehicle,
             speed,
             climb,
+            turn_rate,
             trim_aid,
             json,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::flight::trim_cmd(
-                &m,
-                speed,
+            let (climb, turn) = (
                 finite_arg("climb", climb)?,
-                &parse_aids(&trim_aid)?,
-                json,
-            )
+                finite_arg("turn-rate", turn_rate)?,
+            );
+            commands::flight::trim_cmd(&m, speed, climb, turn, &parse_aids(&trim_aid)?, json)
         }
         Command::Linearize {
             vehicle,

@@ -350,3 +350,22 @@ fn schedules_and_signals_shape_the_inputs() {
         "quarter period of 0.1 Hz"
     );
 }
+
+#[test]
+fn turn_trim_at_a_given_rate_inverts_the_rudder_sweep() {
+    // Two routes to the same steady turn: fix the rudder and solve for the rate, or fix the rate
+    // and solve for the rudder. They must agree (to the trim tolerance).
+    let m = common::skyship();
+    let sweep = trim::steady_turn_sweep(&m, 12.86, &[8f64.to_radians()])
+        .remove(0)
+        .unwrap();
+    let mut req = TrimRequest::level(&m, 12.86);
+    req.turn_rate_rad_s = sweep.turn_rate_rad_s;
+    let r = trim::trim(&m, &req).unwrap();
+    assert!(
+        (r.inputs.rudder_rad - 8f64.to_radians()).abs() < 1e-7,
+        "{}",
+        r.inputs.rudder_rad.to_degrees()
+    );
+    assert!((r.phi_rad - sweep.phi_rad).abs() < 1e-7);
+}

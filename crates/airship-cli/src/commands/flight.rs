@@ -71,16 +71,36 @@ pub fn trim_cmd(
     m: &Model,
     speed: f64,
     climb_deg: f64,
+    turn_rate_deg_s: f64,
     aids: &[TrimVar],
     as_json: bool,
 ) -> Result<(), InputError> {
-    let r = trim_level(m, speed, climb_deg.to_radians(), aids)?;
+    let r = if turn_rate_deg_s == 0.0 {
+        trim_level(m, speed, climb_deg.to_radians(), aids)?
+    } else {
+        // A steady turn at a given rate: the rudder is an unknown, the turn rate is fixed.
+        if speed < trim::HOVER_SPEED_M_S {
+            return Err(InputError(
+                "--turn-rate: a steady turn needs airspeed".into(),
+            ));
+        }
+        let mut req = TrimRequest::level(m, speed);
+        req.climb_rad = climb_deg.to_radians();
+        req.turn_rate_rad_s = turn_rate_deg_s.to_radians();
+        req.free.extend_from_slice(aids);
+        trim::trim(m, &req).map_err(|e| {
+            InputError(format!(
+                "trim at {speed} m/s turning at {turn_rate_deg_s} deg/s: {e}"
+            ))
+        })?
+    };
     let mut v = trim_json(&r);
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
+    v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
     emit(as_json, &v, || {
         let mut s = format!(
-            "Trim at {speed} m/s, climb {climb_deg} deg ({} iterations, largest scaled residual {:.2e})\n",
+            "Trim at {speed} m/s, climb {climb_deg} deg, turn rate {turn_rate_deg_s} deg/s ({} iterations, largest scaled residual {:.2e})\n",
             r.iterations,
             r.max_residual()
         );
