@@ -171,6 +171,10 @@ pub fn locate(text: &str, path: &str) -> Option<usize> {
     best.map(|(_, l)| l)
 }
 
+/// The highest airspeed a command accepts: the model's aerodynamics are incompressible, so
+/// anything near the speed of sound is outside it.
+pub const MAX_SPEED_M_S: f64 = 150.0;
+
 /// Parse a speed: metres per second by default, or with a unit suffix `kt`, `m/s`, `km/h`.
 pub fn parse_speed(s: &str) -> Result<f64, String> {
     let t = s.trim();
@@ -190,7 +194,11 @@ pub fn parse_speed(s: &str) -> Result<f64, String> {
     if !v.is_finite() || v < 0.0 {
         return Err(format!("`{s}`: a speed must be finite and not negative"));
     }
-    Ok(v * factor)
+    let ms = v * factor;
+    if ms > MAX_SPEED_M_S {
+        return Err(format!("`{s}`: above {MAX_SPEED_M_S} m/s, outside the model (its aerodynamics are incompressible)"));
+    }
+    Ok(ms)
 }
 
 /// Parse "A:B:STEP" into the inclusive list of values.

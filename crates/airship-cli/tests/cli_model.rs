@@ -137,6 +137,12 @@ fn bad_vehicle_files_name_file_field_line_and_problem() {
         &["hull.max_diameter_m"],
     );
     bad_vehicle("[hull]", "[hull", &["line"]);
+    // Finite but absurd sizes would overflow the derived quantities into inf/NaN: refused.
+    bad_vehicle(
+        "length_m = 52.0",
+        "length_m = 1e200",
+        &["hull", "non-finite"],
+    );
 }
 
 #[test]
@@ -150,4 +156,8 @@ fn unreadable_file_and_bad_arguments_exit_2() {
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = airship(&["forces", "--speed", "10", "--alpha", "nan"]);
     assert_eq!(code, 2, "{err}");
+    // A speed that would overflow the forces (JSON would print null for NaN) is refused.
+    let (code, out, err) = airship(&["forces", "--speed", "1e200", "--json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty() && err.contains("outside the model"));
 }

@@ -128,7 +128,7 @@ impl Model {
         let fin_ref_area = ae.fin_drag_area_m2.unwrap_or(total_fin_area);
 
         let mut downwash_cache: Vec<(String, DownwashGeometry)> = Vec::new();
-        let fins = spec
+        let fins: Vec<FinModel> = spec
             .fins
             .iter()
             .zip(geoms)
@@ -203,6 +203,24 @@ impl Model {
             })
             .collect();
 
+        let derived = [
+            hull.volume_m3,
+            hull.cv_from_nose_m,
+            hull.volume_second_moment_m5,
+            crossflow.int_2r_x,
+            crossflow.int_ds_x,
+        ];
+        if !derived.iter().all(|v| v.is_finite())
+            || !total_mass_inverse.iter().all(|v| v.is_finite())
+            || !fins
+                .iter()
+                .all(|f| f.downwash.int_h_m2.is_finite() && f.aero.geom.int_0.is_finite())
+        {
+            return Err(SpecError {
+                field: "hull".into(),
+                message: "the sizes, masses or densities give non-finite derived quantities (a value is far too large or too small)".into(),
+            });
+        }
         Ok(Model {
             spec: spec.clone(),
             lamb,

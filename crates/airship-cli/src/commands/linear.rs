@@ -15,7 +15,13 @@ use std::path::{Path, PathBuf};
 fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
     let (tr, extra) = trim::level_with_fallback(m, speed, None)
         .map_err(|e| InputError(format!("trim at {speed} m/s: {e}")))?;
-    Ok((linear::linearize(m, &tr, linear::RELATIVE_STEP), extra))
+    let lm = linear::linearize(m, &tr, linear::RELATIVE_STEP);
+    if !(lm.a.iter().all(|v| v.is_finite()) && lm.b.iter().all(|v| v.is_finite())) {
+        return Err(InputError(format!(
+            "the linear model at {speed} m/s is not finite"
+        )));
+    }
+    Ok((lm, extra))
 }
 
 fn extra_names(extra: &[trim::TrimVar]) -> Vec<String> {

@@ -191,6 +191,9 @@ pub fn forces(
         .collect();
     let total = t.total();
     let acc = m.accelerations(&s, inputs);
+    if !(total.is_finite() && acc.iter().all(|v| v.is_finite())) {
+        return Err(InputError("the forces at this condition are not finite (an input is far outside the model's range)".into()));
+    }
     let v = json!({
         "speed_m_s": speed, "alpha_deg": alpha_deg, "beta_deg": beta_deg,
         "axes": "body (x forward, y starboard, z down), moments about the CV",
@@ -248,6 +251,11 @@ pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<
     for &a in alphas_deg {
         let (cn_h, cm_h) = aero_coefficients(m, speed, a.to_radians(), false);
         let (cn_f, cm_f) = aero_coefficients(m, speed, a.to_radians(), true);
+        if ![cn_h, cm_h, cn_f, cm_f].iter().all(|v| v.is_finite()) {
+            return Err(InputError(format!(
+                "coefficients at alpha {a} deg are not finite"
+            )));
+        }
         rows.push((a, cn_h, cm_h, cn_f, cm_f));
     }
     let v = json!({
