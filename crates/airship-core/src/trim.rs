@@ -274,8 +274,8 @@ impl Problem<'_> {
     }
 }
 
-/// Solve a trim request, starting from `guess` (scaled unknowns in `req.free` order: pass None for
-/// the default start, all zero except the fixed inputs and the climb angle as pitch).
+/// Solve a trim request from the default start: the fixed inputs as given, every other unknown
+/// zero except pitch, which starts at the climb angle.
 pub fn trim(m: &Model, req: &TrimRequest) -> Result<TrimResult, TrimError> {
     trim_from(m, req, None)
 }
@@ -373,7 +373,9 @@ pub fn trim_from(
             break;
         }
     }
-    let (state, inputs, [alpha, beta, theta, phi, turn]) = p.build(&z);
+    let (state, mut inputs, [alpha, beta, theta, phi, turn]) = p.build(&z);
+    // Negative thrust acts as zero in the model (thrusters clamp at 0): report what acts.
+    inputs.thrust_n = inputs.thrust_n.max(0.0);
     let result = TrimResult {
         state,
         inputs,
@@ -392,7 +394,6 @@ pub fn trim_from(
             acc
         }
     });
-    // Converged but a control beyond its limit (clamped by the model) does not count.
     if value > 1e-8 {
         return Err(TrimError {
             equation: EQUATIONS[worst],
