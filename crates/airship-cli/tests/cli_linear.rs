@@ -101,6 +101,7 @@ fn bad_linear_arguments_exit_2() {
         vec!["bode", "--speed", "10", "--output", "x"],
         vec!["bode", "--speed", "10", "--w-min", "0"],
         vec!["modes", "--speeds", "10:0:1"],
+        vec!["modes", "--speeds", "0:1000:500"],
         vec!["linearize", "--speed", "-3"],
     ] {
         let (c, _, e) = airship_in(d.path(), &args);

@@ -144,7 +144,7 @@ impl Hull {
             let r = hull.radius(e);
             hull.area(e) * ((cv - e).powi(2) + 0.25 * r * r)
         });
-        // eps1: most negative dS/deps on a fine grid, refined by a parabola through the neighbours.
+        // eps1: the most negative dS/deps on a grid of 4000 intervals (resolution L/4000).
         let n = 4000;
         let mut best = (0usize, f64::INFINITY);
         for i in 0..=n {

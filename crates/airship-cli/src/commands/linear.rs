@@ -174,6 +174,15 @@ fn mode_json(md: &Mode) -> Value {
 }
 
 pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result<(), InputError> {
+    if let Some(v) = speeds
+        .iter()
+        .find(|v| **v < 0.0 || **v > crate::input::MAX_SPEED_M_S)
+    {
+        return Err(InputError(format!(
+            "--speeds: {v} m/s is outside 0..{} m/s (the model's aerodynamics are incompressible)",
+            crate::input::MAX_SPEED_M_S
+        )));
+    }
     let r = modes::sweep(m, speeds).map_err(|e| InputError(format!("mode sweep: {e}")))?;
     let files = mode_plots(out, m, &r)?;
     let v = json!({
