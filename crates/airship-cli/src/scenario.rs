@@ -241,8 +241,12 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
             .map_err(|e| err(&src, "vehicle", e))?;
 
     let speed = finite(&src, "trim.speed_m_s", spec.trim.speed_m_s)?;
-    if speed < 0.0 {
-        return Err(err(&src, "trim.speed_m_s", "must not be negative"));
+    if !(0.0..=input::MAX_SPEED_M_S).contains(&speed) {
+        return Err(err(
+            &src,
+            "trim.speed_m_s",
+            format!("must lie in 0..{} m/s", input::MAX_SPEED_M_S),
+        ));
     }
     finite(&src, "trim.climb_deg", spec.trim.climb_deg)?;
     let mut aids = Vec::new();
