@@ -369,3 +369,46 @@ fn turn_trim_at_a_given_rate_inverts_the_rudder_sweep() {
     );
     assert!((r.phi_rad - sweep.phi_rad).abs() < 1e-7);
 }
+
+#[test]
+fn steady_wind_is_galilean() {
+    // A uniform steady wind only moves the frame: flying the same manoeuvre in wind W from the same
+    // air-relative state must give the same air-relative motion, and positions that differ by W t.
+    // This exercises the air-relative aerodynamics and the added-mass wind term together.
+    let still = common::skyship();
+    let mut spec = common::skyship_spec();
+    let w_ned = Vector3::new(5.0, -3.0, 0.5);
+    spec.environment.wind_ned_m_s = [w_ned.x, w_ned.y, w_ned.z];
+    let windy = Model::new(&spec).unwrap();
+    let tr = trim::trim(&still, &TrimRequest::level(&still, 12.86)).unwrap();
+    let plan = InputPlan {
+        base: tr.inputs,
+        signals: vec![Signal {
+            command: sim::Command::Rudder,
+            shape: Shape::Step {
+                start_s: 1.0,
+                value: 0.2,
+            },
+        }],
+        ..Default::default()
+    };
+    let s0 = tr.state;
+    let s0w = State {
+        velocity_m_s: s0.velocity_m_s + s0.attitude.inverse_transform_vector(&w_ned),
+        ..s0
+    };
+    let t = 40.0;
+    let (a, _) = sim::fly(&still, &s0, &plan, Integrator::Rk4 { step_s: 0.01 }, t).unwrap();
+    let (b, _) = sim::fly(&windy, &s0w, &plan, Integrator::Rk4 { step_s: 0.01 }, t).unwrap();
+    let air_b = b.velocity_m_s - b.attitude.inverse_transform_vector(&w_ned);
+    // 1e-9: both runs integrate the same equations up to rounding; the yaw turned by ~100 deg.
+    assert!(
+        (air_b - a.velocity_m_s).norm() < 1e-9,
+        "{} vs {}",
+        air_b,
+        a.velocity_m_s
+    );
+    assert!((b.omega_rad_s - a.omega_rad_s).norm() < 1e-10);
+    assert!((b.position_ned_m - a.position_ned_m - w_ned * t).norm() < 1e-7);
+    assert!(a.euler().2.abs() > 0.5, "the ship turned");
+}
