@@ -33,3 +33,21 @@ pub fn matrix_text<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
     }
     s
 }
+
+/// The written files as a JSON list of paths (the `files` key of every command that writes).
+pub fn files_json(files: &[std::path::PathBuf]) -> Value {
+    Value::from(
+        files
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// "wrote PATH" lines for the written files.
+pub fn wrote(files: &[std::path::PathBuf]) -> String {
+    files
+        .iter()
+        .map(|f| format!("wrote {}\n", f.display()))
+        .collect()
+}

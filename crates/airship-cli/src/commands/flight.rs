@@ -2,7 +2,7 @@
 
 use crate::files::{ensure_dir, AtomicFile};
 use crate::input::{self, InputError};
-use crate::output::emit;
+use crate::output::{emit, files_json, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
 use airship_core::sim;
@@ -277,10 +277,7 @@ pub fn turn_cmd(
     let pts = turn_sweep(m, speed, rudders_deg);
     let files = turn_outputs(out, speed, &pts)?;
     let mut v = turn_json(speed, &pts);
-    v["files"] = json!(files
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect::<Vec<_>>());
+    v["files"] = files_json(&files);
     emit(as_json, &v, || {
         let mut s = format!(
             "Steady turns at {speed} m/s\n{:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
@@ -311,9 +308,7 @@ pub fn turn_cmd(
                 None => s += &format!("{:10.2} {:>14}\n", p.rudder_deg, "no trim"),
             }
         }
-        for f in &files {
-            s += &format!("wrote {}\n", f.display());
-        }
+        s += &wrote(&files);
         s
     });
     Ok(())
@@ -472,9 +467,7 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
             sc.spec.description,
             pts.len()
         );
-        for f in files {
-            println!("wrote {}", f.display());
-        }
+        print!("{}", wrote(&files));
         return Ok(());
     }
     let tr = trim_level(&m, speed, sc.spec.trim.climb_deg.to_radians(), &sc.aids)?;
@@ -531,9 +524,7 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
         "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), trim at {} m/s: thrust {:.1} N, elevator {:.3} deg",
         sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, speed, tr.inputs.thrust_n, tr.inputs.elevator_rad.to_degrees()
     );
-    for f in files {
-        println!("wrote {}", f.display());
-    }
+    print!("{}", wrote(&files));
     Ok(())
 }
 

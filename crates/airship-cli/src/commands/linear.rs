@@ -2,7 +2,7 @@
 
 use crate::files::{ensure_dir, write_atomic};
 use crate::input::InputError;
-use crate::output::{emit, matrix_json};
+use crate::output::{emit, files_json, matrix_json, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use airship_core::linear::{self, LinearModel, INPUTS, INPUT_UNITS, STATES, STATE_UNITS};
 use airship_core::modes::{self, Mode, SpeedModes};
@@ -119,12 +119,10 @@ pub fn linearize_cmd(
 ) -> Result<(), InputError> {
     let (lm, extra) = linear_at(m, speed)?;
     let mut v = linear_json(&lm, speed, &extra);
+    let mut files = Vec::new();
     if let Some(dir) = out {
-        let files = write_exports(dir, &lm, &v)?;
-        v["files"] = json!(files
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>());
+        files = write_exports(dir, &lm, &v)?;
+        v["files"] = files_json(&files);
     }
     emit(as_json, &v, || {
         let mut s = format!(
@@ -144,12 +142,7 @@ pub fn linearize_cmd(
         s += &crate::output::matrix_text(&lm.b, "  ");
         let (lf, lt) = lm.coupling();
         s += &format!("block coupling (Eq. 31): long rows/lat columns {lf:.3e}, lat rows/long columns {lt:.3e}\n");
-        if let Some(f) = v.get("files") {
-            for p in f.as_array().unwrap() {
-                s += &format!("wrote {}\n", p.as_str().unwrap());
-            }
-        }
-        s
+        s + &wrote(&files)
     });
     Ok(())
 }
@@ -194,7 +187,7 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
             "block_coupling": [s.coupling.0, s.coupling.1],
             "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
-        "files": files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "files": files_json(&files),
     });
     emit(as_json, &v, || {
         let mut s = format!(
@@ -226,9 +219,7 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
                 );
             }
         }
-        for f in &files {
-            s += &format!("wrote {}\n", f.display());
-        }
+        s += &wrote(&files);
         s
     });
     Ok(())
@@ -403,7 +394,7 @@ pub fn bode_cmd(
         "units": format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]),
         "frequency_rad_s": freqs, "magnitude_db": mag, "phase_deg": ph,
         "trim_extra_unknowns": extra_names(&extra),
-        "files": files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "files": files_json(&files),
     });
     emit(as_json, &v, || {
         let mut s = format!("Frequency response {output}/{input} at {speed} m/s ({} per {})\n{:>14} {:>12} {:>12}\n", STATE_UNITS[o], INPUT_UNITS[i], "rad/s", "dB", "deg");
@@ -411,9 +402,7 @@ pub fn bode_cmd(
         for k in (0..freqs.len()).step_by(step) {
             s += &format!("{:14.5} {:12.4} {:12.3}\n", freqs[k], mag[k], ph[k]);
         }
-        for f in &files {
-            s += &format!("wrote {}\n", f.display());
-        }
+        s += &wrote(&files);
         s
     });
     Ok(())
