@@ -1,8 +1,9 @@
 //! Equations of motion, Eq. (1) with M replaced by M + M_A (Sec. IV.A):
 //! (M + M_A) [vdot; wdot] = sum of the terms below, evaluated in this fixed order:
 //! gravity, buoyancy, rigid-body inertial, added-mass coupling (Munk), steady-wind added-mass
-//! correction, hull viscous crossflow, fin normal forces, fin-induced force on the hull, hull and
-//! fin axial drag, control surfaces, thrust, external (trim aid) force.
+//! correction, hull viscous crossflow, then for each fin in file order its normal force, its
+//! induced force on the hull, its axial drag and its flap, then hull axial drag, each thruster,
+//! and the external (trim aid) force. (`Terms::named` lists the same terms grouped by kind.)
 //!
 //! The state is owned by the caller. Attitude is a unit quaternion (body to NED), so no manoeuvre
 //! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
