@@ -5,11 +5,17 @@
 //! induced force on the hull, its axial drag and its flap, then hull axial drag, each thruster,
 //! and the external (trim aid) force. (`Terms::named` lists the same terms grouped by kind.)
 //!
+//! A sink that only sums (the integrators') gets the same terms with two pairs merged where they
+//! share a factor: without wind, the rigid-body inertial terms and the added-mass coupling are one
+//! Kirchhoff expression in M + M_A, and each fin's normal force and its induced hull force are one
+//! precomputed wrench times the fin's lift scale. `summed_and_itemised_evaluations_agree` holds the
+//! two to rounding.
+//!
 //! The state is owned by the caller. Attitude is a unit quaternion (body to NED), so no manoeuvre
 //! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
 
 use crate::model::Model;
-use crate::terms::control_surface::SurfaceCommands;
+use crate::terms::control_surface::{FlapCoefficients, SurfaceCommands};
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
@@ -162,10 +168,14 @@ pub enum Term {
 
 /// Where [`Model::evaluate`] puts each term's wrench.
 pub trait TermSink {
+    /// Whether the sink keeps the terms apart; one that does not lets the evaluation merge terms
+    /// that share a factor.
+    const ITEMISED: bool = true;
     fn add(&mut self, term: Term, w: Wrench);
 }
 
 impl TermSink for Wrench {
+    const ITEMISED: bool = false;
     #[inline(always)]
     fn add(&mut self, _: Term, w: Wrench) {
         *self += w;
@@ -232,6 +242,63 @@ impl Model {
     /// a [`Wrench`] only sums them (the integrators' path, which then stores nothing per term).
     #[inline]
     pub fn evaluate<S: TermSink>(&self, s: &State, u: &Inputs, sink: &mut S) {
+        let cmd = u.surfaces();
+        self.evaluate_with(
+            s,
+            u,
+            |flap| flap.coefficients(flap.deflection(&cmd)),
+            self.thrust_wrench(u.thrust_n, u.vectoring_rad),
+            sink,
+        );
+    }
+
+    /// As [`Model::evaluate`], with the input-only parts taken from a cache that is brought up to
+    /// date for `u` first (the same numbers, bit for bit).
+    #[inline]
+    pub fn evaluate_cached<S: TermSink>(
+        &self,
+        s: &State,
+        u: &Inputs,
+        cache: &mut ControlCache,
+        sink: &mut S,
+    ) {
+        cache.update(self, u);
+        let mut flaps = cache.flaps.iter();
+        self.evaluate_with(
+            s,
+            u,
+            |_| *flaps.next().expect("one cached coefficient set per flap"),
+            cache.thrust,
+            sink,
+        );
+    }
+
+    /// Total thrust wrench of every thruster (they usually share one vectoring range, so the last
+    /// sine and cosine are reused).
+    pub fn thrust_wrench(&self, thrust_n: f64, vectoring_rad: f64) -> Wrench {
+        let mut last_mu = f64::NAN;
+        let mut sc = (0.0, 1.0);
+        let mut w = Wrench::ZERO;
+        for th in &self.thrusters {
+            let mu = th.vector_angle(vectoring_rad);
+            if mu != last_mu {
+                sc = crate::fastmath::sin_cos(mu);
+                last_mu = mu;
+            }
+            w += th.eval_with(thrust_n, sc);
+        }
+        w
+    }
+
+    #[inline(always)]
+    fn evaluate_with<S: TermSink>(
+        &self,
+        s: &State,
+        u: &Inputs,
+        mut flap_coefficients: impl FnMut(&crate::terms::control_surface::Flap) -> FlapCoefficients,
+        thrust: Wrench,
+        sink: &mut S,
+    ) {
         // Third row of the body-to-NED rotation, i.e. R^T e_z, from the quaternion directly.
         let q = s.attitude.quaternion();
         let down = Vector3::new(
@@ -245,7 +312,6 @@ impl Model {
             omega: s.omega_rad_s,
         };
         let rho = self.rho;
-        let cmd = u.surfaces();
         sink.add(
             Term::Gravity,
             gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
@@ -254,21 +320,30 @@ impl Model {
             Term::Buoyancy,
             gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
         );
-        sink.add(
-            Term::Inertial,
-            inertia::inertial(
-                self.mass_kg,
-                &self.cg_m,
-                &self.inertia_cv,
-                &s.velocity_m_s,
-                &s.omega_rad_s,
-            ),
-        );
-        sink.add(
-            Term::AddedMassCoupling,
-            added_mass::coupling(&self.added_mass_blocks, &air),
-        );
-        if wind_b != Vector3::zeros() {
+        let still_air = wind_b == Vector3::zeros();
+        if !S::ITEMISED && still_air {
+            // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity.
+            sink.add(
+                Term::AddedMassCoupling,
+                added_mass::coupling(&self.total_mass_blocks, &air),
+            );
+        } else {
+            sink.add(
+                Term::Inertial,
+                inertia::inertial(
+                    self.mass_kg,
+                    &self.cg_m,
+                    &self.inertia_cv,
+                    &s.velocity_m_s,
+                    &s.omega_rad_s,
+                ),
+            );
+            sink.add(
+                Term::AddedMassCoupling,
+                added_mass::coupling(&self.added_mass_blocks, &air),
+            );
+        }
+        if !still_air {
             sink.add(
                 Term::AddedMassWind,
                 added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b),
@@ -277,13 +352,18 @@ impl Model {
         sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
         for fin in &self.fins {
             let flow = fin.aero.flow(rho, &air);
-            sink.add(Term::FinNormal, fin.aero.normal_force(&flow));
-            sink.add(Term::FinDownwashOnHull, fin.downwash.eval(&fin.aero, &flow));
+            let c = fin.aero.lift_scale(&flow);
+            if S::ITEMISED {
+                sink.add(Term::FinNormal, fin.aero.normal_unit * c);
+                sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
+            } else {
+                sink.add(Term::FinNormal, fin.lift_unit * c);
+            }
             sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, &flow));
             if let Some(flap) = &fin.flap {
-                let d = flap.deflection(&cmd);
-                if d != 0.0 {
-                    sink.add(Term::ControlSurfaces, flap.eval(rho, &flow, d));
+                let k = flap_coefficients(flap);
+                if k.delta_rad != 0.0 {
+                    sink.add(Term::ControlSurfaces, flap.force(rho, &flow, &k));
                 }
             }
         }
@@ -291,17 +371,7 @@ impl Model {
             Term::AxialDragHull,
             axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
         );
-        // Thrusters usually share one vectoring range: reuse the last sine and cosine.
-        let mut last_mu = f64::NAN;
-        let mut sc = (0.0, 1.0);
-        for th in &self.thrusters {
-            let mu = th.vector_angle(u.vectoring_rad);
-            if mu != last_mu {
-                sc = mu.sin_cos();
-                last_mu = mu;
-            }
-            sink.add(Term::Thrust, th.eval_with(u.thrust_n, sc));
-        }
+        sink.add(Term::Thrust, thrust);
         sink.add(Term::External, u.external);
     }
 
@@ -314,13 +384,68 @@ impl Model {
     /// The full state derivative.
     #[inline]
     pub fn derivative(&self, s: &State, u: &Inputs) -> StateDot {
-        let a = self.accelerations(s, u);
+        self.state_dot(s, &self.accelerations(s, u))
+    }
+
+    /// As [`Model::derivative`], keeping the input-only parts in `cache` (bit-for-bit the same).
+    #[inline]
+    pub fn derivative_cached(&self, s: &State, u: &Inputs, cache: &mut ControlCache) -> StateDot {
+        let mut w = Wrench::ZERO;
+        self.evaluate_cached(s, u, cache, &mut w);
+        self.state_dot(s, &(self.total_mass_inverse * w.to_vector()))
+    }
+
+    #[inline]
+    fn state_dot(&self, s: &State, a: &Vector6<f64>) -> StateDot {
         let w = s.omega_rad_s;
         StateDot {
             velocity: Vector3::new(a[0], a[1], a[2]),
             omega: Vector3::new(a[3], a[4], a[5]),
             attitude: s.attitude.quaternion() * Quaternion::from_imag(w) * 0.5,
             position: s.attitude.transform_vector(&s.velocity_m_s),
+        }
+    }
+}
+
+/// The parts of an evaluation that depend only on the inputs (flap coefficients, thrust), kept
+/// between evaluations at unchanged inputs: an integrator evaluates several states per step and
+/// inputs are mostly piecewise constant. The caller owns it; [`Model::evaluate_cached`] updates it.
+#[derive(Debug, Clone)]
+pub struct ControlCache {
+    surfaces: Option<SurfaceCommands>,
+    flaps: Vec<FlapCoefficients>,
+    thrust_key: Option<(f64, f64)>,
+    thrust: Wrench,
+}
+
+impl ControlCache {
+    pub fn new(m: &Model) -> ControlCache {
+        ControlCache {
+            surfaces: None,
+            flaps: Vec::with_capacity(m.fins.len()),
+            thrust_key: None,
+            thrust: Wrench::ZERO,
+        }
+    }
+
+    /// Recompute whatever `u` changed (NaN inputs always recompute, so they propagate).
+    #[inline]
+    pub fn update(&mut self, m: &Model, u: &Inputs) {
+        let cmd = u.surfaces();
+        if self.surfaces != Some(cmd) {
+            self.flaps.clear();
+            self.flaps.extend(
+                m.fins
+                    .iter()
+                    .filter_map(|f| f.flap.as_ref())
+                    .map(|f| f.coefficients(f.deflection(&cmd))),
+            );
+            self.surfaces = Some(cmd);
+        }
+        let key = (u.thrust_n, u.vectoring_rad);
+        if self.thrust_key != Some(key) {
+            self.thrust = m.thrust_wrench(key.0, key.1);
+            self.thrust_key = Some(key);
         }
     }
 }

@@ -1,6 +1,7 @@
-//! A branch-light arctangent for the per-step fin incidence (libm's atan2 is several times slower).
-//! The rational approximation and range reduction are those of the Cephes library's `atan`
-//! (S. L. Moshier, public domain), accurate to double precision: tested against `f64::atan`.
+//! Inlined elementary functions for the state-derivative path: a call into libm forces every live
+//! floating-point register to be spilled around it, which costs more than the function itself.
+//! The polynomials, rational approximations and range reductions are those of the Cephes library
+//! (S. L. Moshier, public domain), accurate to double precision: tested against `std`.
 
 const T3P8: f64 = 2.414_213_562_373_095_0; // tan(3 pi / 8)
 const MOREBITS: f64 = 6.123_233_995_736_766e-17;
@@ -41,6 +42,50 @@ pub fn atan(x: f64) -> f64 {
     r.copysign(x)
 }
 
+// Cephes sin.c: sin x = x + x^3 S(x^2), cos x = 1 - x^2/2 + x^4 C(x^2) on |x| <= pi/4.
+const SIN: [f64; 6] = [
+    1.589_623_015_765_465_7e-10,
+    -2.505_074_776_285_780_7e-8,
+    2.755_731_362_138_572_5e-6,
+    -1.984_126_982_958_954e-4,
+    8.333_333_333_322_118e-3,
+    -1.666_666_666_666_663e-1,
+];
+const COS: [f64; 6] = [
+    -1.135_853_652_138_768_2e-11,
+    2.087_570_084_197_473e-9,
+    -2.755_731_417_929_674e-7,
+    2.480_158_728_885_170_5e-5,
+    -1.388_888_888_887_305_6e-3,
+    4.166_666_666_666_659e-2,
+];
+// pi/2 in three parts (Cephes' DP1..DP3 doubled): k * PIO2_1 is exact for the |k| used here.
+const PIO2_1: f64 = 1.570_796_251_296_997_1;
+const PIO2_2: f64 = 7.549_789_415_861_596e-8;
+const PIO2_3: f64 = 5.390_302_858_158_119e-15;
+
+/// (sin x, cos x) for |x| up to a few thousand (the reduction keeps full accuracy while
+/// k * PIO2_1 is exact); angles here are control deflections and vectoring, within +-pi.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    // Nearest integer by truncation (f64::round is a libm call on baseline x86-64).
+    let y = x * std::f64::consts::FRAC_2_PI;
+    let ki = (y + 0.5f64.copysign(y)) as i64;
+    let k = ki as f64;
+    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+    let z = r * r;
+    let sp = ((((SIN[0] * z + SIN[1]) * z + SIN[2]) * z + SIN[3]) * z + SIN[4]) * z + SIN[5];
+    let cp = ((((COS[0] * z + COS[1]) * z + COS[2]) * z + COS[3]) * z + COS[4]) * z + COS[5];
+    let s = r + r * z * sp;
+    let c = 1.0 - 0.5 * z + z * z * cp;
+    match ki & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -53,5 +98,22 @@ mod tests {
         }
         assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst}");
         assert_eq!(super::atan(0.0), 0.0);
+    }
+
+    #[test]
+    fn sin_cos_match_std_to_a_few_ulp() {
+        // Absolute error against std, scaled by epsilon: both are within an ulp or two of exact.
+        let (mut ws, mut wc): (f64, f64) = (0.0, 0.0);
+        for i in -400_000..=400_000 {
+            let x = i as f64 * 1e-5 * std::f64::consts::PI; // -4 pi .. 4 pi
+            let (s, c) = super::sin_cos(x);
+            ws = ws.max((s - x.sin()).abs());
+            wc = wc.max((c - x.cos()).abs());
+        }
+        assert!(ws < 2.0 * f64::EPSILON && wc < 2.0 * f64::EPSILON, "sin {ws:e} cos {wc:e}");
+        assert_eq!(super::sin_cos(0.0), (0.0, 1.0));
+        // Relative accuracy near zero, where an absolute bound says nothing.
+        let x = 1e-9;
+        assert!((super::sin_cos(x).0 - x.sin()).abs() <= f64::EPSILON * x);
     }
 }

@@ -20,7 +20,7 @@ pub mod terms;
 pub mod trim;
 pub mod vehicle;
 
-pub use eom::{Inputs, State, StateDot, Term, TermSink, Terms};
+pub use eom::{ControlCache, Inputs, State, StateDot, Term, TermSink, Terms};
 pub use model::Model;
 pub use terms::Wrench;
 pub use vehicle::{SpecError, VehicleSpec};

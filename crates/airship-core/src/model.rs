@@ -19,6 +19,9 @@ pub struct FinModel {
     pub aero: FinAero,
     pub downwash: DownwashGeometry,
     pub flap: Option<Flap>,
+    /// Normal force plus induced hull force per unit of the fin's lift scale (they share it), for
+    /// evaluations that only need the sum.
+    pub lift_unit: crate::terms::Wrench,
 }
 
 #[derive(Debug, Clone)]
@@ -41,6 +44,9 @@ pub struct Model {
     /// M_A = M_AH + M_AF (Eq. 7).
     pub added_mass: Matrix6<f64>,
     pub added_mass_blocks: Blocks,
+    /// Blocks of M + M_A: without wind, the rigid-body inertial terms and the added-mass coupling
+    /// are one Kirchhoff expression in it.
+    pub total_mass_blocks: Blocks,
     /// (M + M_A)^-1.
     pub total_mass_inverse: Matrix6<f64>,
     pub crossflow: CrossflowGeometry,
@@ -145,23 +151,22 @@ impl Model {
                     let s_mid = 0.5 * (geom.s_root_m + geom.s_tip_m);
                     let dcm = factors::flap_dcm_dcl(c.chord_ratio);
                     let station = geom.le_station(s_mid) + (0.25 - dcm) * geom.mid_chord_m;
-                    Flap {
-                        gains: SurfaceCommands {
+                    Flap::new(
+                        SurfaceCommands {
                             elevator: c.elevator_gain,
                             rudder: c.rudder_gain,
                             aileron: c.aileron_gain,
                         },
-                        max_deflection_rad: c.max_deflection_deg.to_radians(),
-                        cl_delta: kappa * geom.section_lift_slope * tau * k3d,
+                        c.max_deflection_deg.to_radians(),
+                        kappa * geom.section_lift_slope * tau * k3d,
                         tau,
                         k3d,
-                        eta_d: EtaDCurve::new(ae.flap_eta_d, c.chord_ratio),
-                        cd_factor: 1.7 * c.chord_ratio.powf(1.38) * c.chord_ratio,
-                        area_m2: geom.area_m2,
-                        normal: geom.normal,
-                        center_of_pressure_m: Vector3::new(hull.x_of(station), 0.0, 0.0)
-                            + s_mid * geom.span_dir,
-                    }
+                        EtaDCurve::new(ae.flap_eta_d, c.chord_ratio),
+                        1.7 * c.chord_ratio.powf(1.38) * c.chord_ratio,
+                        geom.area_m2,
+                        geom.normal,
+                        Vector3::new(hull.x_of(station), 0.0, 0.0) + s_mid * geom.span_dir,
+                    )
                 });
                 let share = if total_fin_area > 0.0 {
                     geom.area_m2 / total_fin_area
@@ -189,14 +194,15 @@ impl Model {
                         d
                     }
                 };
+                let aero = FinAero::new(
+                    geom,
+                    kappa,
+                    fs.stall_angle_deg.to_radians(),
+                    ae.fin_axial_drag_coefficient * fin_ref_area * share,
+                );
                 FinModel {
-                    aero: FinAero {
-                        lift_slope_ratio: kappa,
-                        stall_rad: fs.stall_angle_deg.to_radians(),
-                        tan_stall: fs.stall_angle_deg.to_radians().tan(),
-                        axial_cd_area_m2: ae.fin_axial_drag_coefficient * fin_ref_area * share,
-                        geom,
-                    },
+                    lift_unit: aero.normal_unit + downwash.unit(&aero),
+                    aero,
                     downwash,
                     flap,
                 }
@@ -234,6 +240,7 @@ impl Model {
             added_mass_hull,
             added_mass_fins,
             added_mass_blocks: Blocks::of(&added_mass),
+            total_mass_blocks: Blocks::of(&(mass_matrix + added_mass)),
             added_mass,
             total_mass_inverse,
             crossflow,

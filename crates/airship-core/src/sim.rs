@@ -2,7 +2,7 @@
 //! two integrators, a fixed-step RK4 (deterministic, bit-for-bit repeatable) and an adaptive
 //! Dormand-Prince 5(4) with error control. The caller owns the state; an observer sees every step.
 
-use crate::eom::{Inputs, State};
+use crate::eom::{ControlCache, Inputs, State};
 use crate::model::Model;
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 
@@ -23,11 +23,14 @@ pub fn to_vector(s: &State) -> StateVector {
 }
 
 /// Inverse of [`to_vector`]; the quaternion is normalised.
+#[inline]
 pub fn from_vector(x: &StateVector) -> State {
+    let q = Quaternion::new(x[6], x[7], x[8], x[9]);
     State {
         velocity_m_s: Vector3::new(x[0], x[1], x[2]),
         omega_rad_s: Vector3::new(x[3], x[4], x[5]),
-        attitude: UnitQuaternion::from_quaternion(Quaternion::new(x[6], x[7], x[8], x[9])),
+        // One division instead of four.
+        attitude: UnitQuaternion::new_unchecked(q * (1.0 / q.norm())),
         position_ned_m: Vector3::new(x[10], x[11], x[12]),
     }
 }
@@ -212,20 +215,62 @@ impl InputPlan {
     }
 }
 
-#[inline]
-fn deriv(m: &Model, plan: &InputPlan, t: f64, x: &StateVector) -> StateVector {
-    let s = from_vector(x);
-    let u = plan.at(m, t, &s);
-    let d = m.derivative(&s, &u);
-    let mut out = StateVector::zeros();
+impl InputPlan {
+    /// Whether the inputs depend on the state as well as on time (a speed hold does).
+    pub fn depends_on_state(&self) -> bool {
+        self.speed_hold.is_some()
+    }
+}
+
+/// What an integrator carries between evaluations: the model, the plan, the input-only parts of
+/// the last evaluation and, for time-only plans, the inputs at the last time asked for.
+struct Evaluator<'a> {
+    m: &'a Model,
+    plan: &'a InputPlan,
+    cache: ControlCache,
+    last_inputs: Option<(f64, Inputs)>,
+}
+
+impl<'a> Evaluator<'a> {
+    fn new(m: &'a Model, plan: &'a InputPlan) -> Self {
+        Evaluator {
+            m,
+            plan,
+            cache: ControlCache::new(m),
+            last_inputs: None,
+        }
+    }
+
+    #[inline]
+    fn inputs(&mut self, t: f64, s: &State) -> Inputs {
+        if self.plan.depends_on_state() {
+            return self.plan.at(self.m, t, s);
+        }
+        match self.last_inputs {
+            Some((tl, u)) if tl == t => u,
+            _ => {
+                let u = self.plan.at(self.m, t, s);
+                self.last_inputs = Some((t, u));
+                u
+            }
+        }
+    }
+
+    #[inline]
+    fn deriv(&mut self, t: f64, x: &StateVector) -> StateVector {
+        let s = from_vector(x);
+        let u = self.inputs(t, &s);
+        let d = self.m.derivative_cached(&s, &u, &mut self.cache);
+        let mut out = StateVector::zeros();
     out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
     out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
     out[6] = d.attitude.w;
     out[7] = d.attitude.i;
     out[8] = d.attitude.j;
     out[9] = d.attitude.k;
-    out.fixed_rows_mut::<3>(10).copy_from(&d.position);
-    out
+        out.fixed_rows_mut::<3>(10).copy_from(&d.position);
+        out
+    }
 }
 
 /// Integrator choice.
@@ -270,11 +315,11 @@ impl std::error::Error for SimError {}
 
 /// One RK4 step of the state vector (the quaternion is renormalised after the step).
 #[inline]
-pub fn rk4_step(m: &Model, plan: &InputPlan, t: f64, x: &StateVector, h: f64) -> StateVector {
-    let k1 = deriv(m, plan, t, x);
-    let k2 = deriv(m, plan, t + 0.5 * h, &(x + 0.5 * h * k1));
-    let k3 = deriv(m, plan, t + 0.5 * h, &(x + 0.5 * h * k2));
-    let k4 = deriv(m, plan, t + h, &(x + h * k3));
+fn rk4_step(ev: &mut Evaluator, t: f64, x: &StateVector, h: f64) -> StateVector {
+    let k1 = ev.deriv(t, x);
+    let k2 = ev.deriv(t + 0.5 * h, &(x + 0.5 * h * k1));
+    let k3 = ev.deriv(t + 0.5 * h, &(x + 0.5 * h * k2));
+    let k4 = ev.deriv(t + h, &(x + h * k3));
     let mut xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     normalise_quaternion(&mut xn);
     xn
@@ -322,8 +367,9 @@ pub fn simulate(
     match integrator {
         Integrator::Rk4 { step_s } => {
             let n = (duration_s / step_s).round() as usize;
+            let mut ev = Evaluator::new(m, plan);
             for k in 1..=n {
-                x = rk4_step(m, plan, t, &x, step_s);
+                x = rk4_step(&mut ev, t, &x, step_s);
                 t = k as f64 * step_s;
                 stats.steps += 1;
                 stats.derivative_evaluations += 4;
@@ -340,8 +386,7 @@ pub fn simulate(
             max_step_s,
         } => {
             dopri5(
-                m,
-                plan,
+                &mut Evaluator::new(m, plan),
                 &mut x,
                 duration_s,
                 rtol,
@@ -425,8 +470,7 @@ const B4: [f64; 7] = [
 
 #[allow(clippy::too_many_arguments)]
 fn dopri5(
-    m: &Model,
-    plan: &InputPlan,
+    ev: &mut Evaluator,
     x: &mut StateVector,
     duration: f64,
     rtol: f64,
@@ -439,7 +483,7 @@ fn dopri5(
     let mut t = 0.0;
     let mut h = max_step.min(0.01).min(duration);
     let mut k = [StateVector::zeros(); 7];
-    k[0] = deriv(m, plan, t, x);
+    k[0] = ev.deriv(t, x);
     stats.derivative_evaluations += 1;
     while t < duration - 1e-12 {
         h = h.min(duration - t).min(max_step);
@@ -456,7 +500,7 @@ fn dopri5(
                     xi += (h * A[i][j]) * k[j];
                 }
             }
-            k[i] = deriv(m, plan, t + C[i] * h, &xi);
+            k[i] = ev.deriv(t + C[i] * h, &xi);
         }
         stats.derivative_evaluations += 6;
         let mut x5 = *x;
@@ -477,11 +521,11 @@ fn dopri5(
             *x = x5;
             check(t, x)?;
             // The next step starts from the derivative at the accepted, renormalised point.
-            k[0] = deriv(m, plan, t, x);
+            k[0] = ev.deriv(t, x);
             stats.derivative_evaluations += 1;
             stats.steps += 1;
             let s = from_vector(x);
-            if !observe(t, &s, &plan.at(m, t, &s)) {
+            if !observe(t, &s, &ev.plan.at(ev.m, t, &s)) {
                 return Ok(());
             }
         } else {

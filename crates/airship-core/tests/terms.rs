@@ -630,26 +630,78 @@ fn every_term_is_finite_at_hover_and_in_reverse_flight() {
 
 #[test]
 fn summed_and_itemised_evaluations_agree() {
-    // The integrators use the summed sink, `airship forces` the itemised one: same code path,
-    // so the totals must agree to rounding.
+    // The integrators use the summed sink, `airship forces` the itemised one. The summed one merges
+    // terms that share a factor (inertial + coupling without wind, fin normal + induced hull force),
+    // so the totals agree to rounding: 1e-12 of the total, a few hundred ulps of the largest term.
+    // In wind only the fin merge applies.
+    let mut windy = common::skyship_spec();
+    windy.environment.wind_ned_m_s = [3.0, -2.0, 0.5];
+    for m in [common::skyship(), Model::new(&windy).unwrap()] {
+        let s = State {
+            velocity_m_s: Vector3::new(11.0, -1.2, 2.1),
+            omega_rad_s: Vector3::new(0.03, -0.02, 0.05),
+            attitude: UnitQuaternion::from_euler_angles(0.1, -0.2, 1.0),
+            ..State::rest()
+        };
+        let u = Inputs {
+            elevator_rad: 0.1,
+            rudder_rad: -0.2,
+            aileron_rad: 0.05,
+            thrust_n: 3000.0,
+            vectoring_rad: 0.3,
+            ..Default::default()
+        };
+        let t = m.terms(&s, &u);
+        let a = t.total().to_vector();
+        let b = m.total_wrench(&s, &u).to_vector();
+        assert!((a - b).norm() <= 1e-12 * a.norm(), "{a} vs {b}");
+        // The merge is not a no-op: the rigid-body and coupling terms are each far larger than the
+        // difference, so dropping either from the merged expression would fail the check above.
+        assert!(t.inertial.to_vector().norm() > 1e3 * (a - b).norm());
+        assert!(t.added_mass_coupling.to_vector().norm() > 1e3 * (a - b).norm());
+    }
+}
+
+#[test]
+fn cached_and_direct_derivatives_are_bit_identical() {
+    // The integrators keep the input-only parts (flap coefficients, thrust) in a ControlCache; it
+    // must give exactly what the direct evaluation gives, through changes of each input in turn
+    // and back, and propagate a NaN input rather than hold a stale value.
     let m = common::skyship();
     let s = State {
-        velocity_m_s: Vector3::new(11.0, -1.2, 2.1),
-        omega_rad_s: Vector3::new(0.03, -0.02, 0.05),
-        attitude: UnitQuaternion::from_euler_angles(0.1, -0.2, 1.0),
+        velocity_m_s: Vector3::new(9.0, 0.7, -0.4),
+        omega_rad_s: Vector3::new(-0.01, 0.02, 0.04),
+        attitude: UnitQuaternion::from_euler_angles(-0.05, 0.1, 2.0),
         ..State::rest()
     };
-    let u = Inputs {
+    let base = Inputs {
         elevator_rad: 0.1,
-        rudder_rad: -0.2,
-        aileron_rad: 0.05,
-        thrust_n: 3000.0,
-        vectoring_rad: 0.3,
+        thrust_n: 2000.0,
         ..Default::default()
     };
-    let a = m.terms(&s, &u).total().to_vector();
-    let b = m.total_wrench(&s, &u).to_vector();
-    assert!((a - b).norm() <= 1e-12 * a.norm(), "{a} vs {b}");
+    let mut seq = vec![base, base];
+    for k in 0..5 {
+        let mut u = base;
+        match k {
+            0 => u.elevator_rad = -0.2,
+            1 => u.rudder_rad = 0.3,
+            2 => u.aileron_rad = 0.05,
+            3 => u.thrust_n = 5000.0,
+            _ => u.vectoring_rad = 0.7,
+        }
+        seq.extend([u, u, base]);
+    }
+    let mut cache = airship_core::ControlCache::new(&m);
+    for u in &seq {
+        assert_eq!(m.derivative_cached(&s, u, &mut cache), m.derivative(&s, u));
+    }
+    let mut bad = base;
+    bad.rudder_rad = f64::NAN;
+    assert!(m.derivative_cached(&s, &bad, &mut cache).velocity.x.is_nan());
+    let mut bad = base;
+    bad.vectoring_rad = f64::NAN;
+    assert!(m.derivative_cached(&s, &bad, &mut cache).velocity.x.is_nan());
+    assert_eq!(m.derivative_cached(&s, &base, &mut cache), m.derivative(&s, &base));
 }
 
 #[test]

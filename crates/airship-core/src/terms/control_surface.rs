@@ -18,6 +18,17 @@ pub struct SurfaceCommands {
     pub aileron: f64,
 }
 
+/// The deflection-only part of a flap's forces, Eqs. (24) and (26): it changes only when the
+/// commands do, so integrators keep it between evaluations at the same inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlapCoefficients {
+    pub delta_rad: f64,
+    /// Delta C_L (Eq. 24).
+    pub lift: f64,
+    /// Delta C_D (Eq. 26).
+    pub drag: f64,
+}
+
 #[derive(Debug, Clone)]
 pub struct Flap {
     pub gains: SurfaceCommands,
@@ -33,9 +44,41 @@ pub struct Flap {
     pub normal: Vector3<f64>,
     /// Where the flap's lift acts (body frame).
     pub center_of_pressure_m: Vector3<f64>,
+    /// Wrenches of the force area * n and area * e_x at the centre of pressure.
+    lift_unit: Wrench,
+    drag_unit: Wrench,
 }
 
 impl Flap {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        gains: SurfaceCommands,
+        max_deflection_rad: f64,
+        cl_delta: f64,
+        tau: f64,
+        k3d: f64,
+        eta_d: EtaDCurve,
+        cd_factor: f64,
+        area_m2: f64,
+        normal: Vector3<f64>,
+        center_of_pressure_m: Vector3<f64>,
+    ) -> Flap {
+        Flap {
+            gains,
+            max_deflection_rad,
+            cl_delta,
+            tau,
+            k3d,
+            eta_d,
+            cd_factor,
+            area_m2,
+            normal,
+            center_of_pressure_m,
+            lift_unit: Wrench::at(area_m2 * normal, &center_of_pressure_m),
+            drag_unit: Wrench::at(Vector3::new(area_m2, 0.0, 0.0), &center_of_pressure_m),
+        }
+    }
+
     /// Deflection (rad) for the commands, clamped to the limit.
     #[inline]
     pub fn deflection(&self, c: &SurfaceCommands) -> f64 {
@@ -45,14 +88,29 @@ impl Flap {
         d.clamp(-self.max_deflection_rad, self.max_deflection_rad)
     }
 
+    /// Delta C_L and Delta C_D at a deflection (rad).
     #[inline]
-    pub fn eval(&self, rho: f64, f: &FinFlow, delta: f64) -> Wrench {
-        let dcl = self.cl_delta * self.eta_d.at(delta) * delta;
-        let s = delta.sin();
-        let dcd = self.cd_factor * s * s;
+    pub fn coefficients(&self, delta: f64) -> FlapCoefficients {
+        let s = crate::fastmath::sin_cos(delta).0;
+        FlapCoefficients {
+            delta_rad: delta,
+            lift: self.cl_delta * self.eta_d.at(delta) * delta,
+            drag: self.cd_factor * s * s,
+        }
+    }
+
+    /// Lift q0 S Delta C_L along n and drag rho |V| u S Delta C_D / 2 against u, at the centre of
+    /// pressure.
+    #[inline]
+    pub fn force(&self, rho: f64, f: &FinFlow, c: &FlapCoefficients) -> Wrench {
         let speed = (f.u * f.u + f.v_n * f.v_n).sqrt();
-        let drag_x = -0.5 * rho * speed * f.u * self.area_m2 * dcd;
-        let force = (f.q0 * self.area_m2 * dcl) * self.normal + Vector3::new(drag_x, 0.0, 0.0);
-        Wrench::at(force, &self.center_of_pressure_m)
+        let mut w = self.lift_unit * (f.q0 * c.lift);
+        w += self.drag_unit * (-0.5 * rho * speed * f.u * c.drag);
+        w
+    }
+
+    /// The whole term at a deflection (rad).
+    pub fn eval(&self, rho: f64, f: &FinFlow, delta: f64) -> Wrench {
+        self.force(rho, f, &self.coefficients(delta))
     }
 }

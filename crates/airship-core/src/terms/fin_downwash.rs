@@ -37,12 +37,15 @@ impl DownwashGeometry {
         }
     }
 
-    #[inline]
-    pub fn eval(&self, fin: &FinAero, f: &FinFlow) -> Wrench {
-        let c = -2.0 * f.q0 * fin.lift_slope_ratio * f.alpha;
+    /// The induced wrench per unit of the fin's scale c = -q0 (C_La/C_la) alpha_F.
+    pub fn unit(&self, fin: &FinAero) -> Wrench {
         Wrench {
-            force: (c * self.int_h_m2) * fin.geom.normal,
-            moment: (c * self.int_hx_m3) * fin.geom.span_dir,
+            force: (2.0 * self.int_h_m2) * fin.geom.normal,
+            moment: (2.0 * self.int_hx_m3) * fin.geom.span_dir,
         }
+    }
+
+    pub fn eval(&self, fin: &FinAero, f: &FinFlow) -> Wrench {
+        self.unit(fin) * fin.lift_scale(f)
     }
 }

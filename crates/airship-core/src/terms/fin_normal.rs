@@ -35,14 +35,43 @@ pub struct FinAero {
     pub tan_stall: f64,
     /// C_DF0 times this fin's share of S_F (m^2).
     pub axial_cd_area_m2: f64,
+    /// r x n, so that v_n = n . v + (r x n) . omega without forming the point velocity.
+    normal_arm: Vector3<f64>,
+    /// The Eq. (19)-(20) wrench per unit of the scale c = -q0 (C_La/C_la) alpha_F.
+    pub normal_unit: Wrench,
+    /// The wrench of a unit axial force at the reference point.
+    axial_unit: Wrench,
 }
 
 impl FinAero {
+    pub fn new(
+        geom: FinGeometry,
+        lift_slope_ratio: f64,
+        stall_rad: f64,
+        axial_cd_area_m2: f64,
+    ) -> FinAero {
+        let r = geom.reference_point_m;
+        FinAero {
+            lift_slope_ratio,
+            stall_rad,
+            tan_stall: stall_rad.tan(),
+            axial_cd_area_m2,
+            normal_arm: r.cross(&geom.normal),
+            normal_unit: Wrench {
+                force: geom.int_0 * geom.normal,
+                moment: geom.int_x * geom.span_dir - geom.int_s * Vector3::x(),
+            },
+            axial_unit: Wrench::at(Vector3::x(), &r),
+            geom,
+        }
+    }
+
     #[inline]
     pub fn flow(&self, rho: f64, air: &AirMotion) -> FinFlow {
-        let vl = air.at(&self.geom.reference_point_m);
-        let u = vl.x;
-        let v_n = vl.dot(&self.geom.normal);
+        let (r, v, w) = (&self.geom.reference_point_m, &air.v_air, &air.omega);
+        // x of v + w x r, and (v + w x r) . n.
+        let u = v.x + (w.y * r.z - w.z * r.y);
+        let v_n = self.geom.normal.dot(v) + self.normal_arm.dot(w);
         let speed2 = u * u + v_n * v_n;
         let ua = u.abs();
         // atan2(v_n, |u|) clamped to the stall angle.
@@ -61,21 +90,21 @@ impl FinAero {
         }
     }
 
-    /// Eqs. (19)-(20): the normal force and its rolling, pitching and yawing moments.
+    /// The scale c = -q0 (C_La/C_la) alpha_F shared by the normal force and the induced hull force.
+    #[inline]
+    pub fn lift_scale(&self, f: &FinFlow) -> f64 {
+        -f.q0 * self.lift_slope_ratio * f.alpha
+    }
+
+    /// Eqs. (19)-(20): the normal force c int_0 n and its moments c (int_x e_s - int_s e_x).
     #[inline]
     pub fn normal_force(&self, f: &FinFlow) -> Wrench {
-        let c = -f.q0 * self.lift_slope_ratio * f.alpha;
-        let g = &self.geom;
-        Wrench {
-            force: (c * g.int_0) * g.normal,
-            moment: c * (g.int_x * g.span_dir - g.int_s * Vector3::x()),
-        }
+        self.normal_unit * self.lift_scale(f)
     }
 
     /// This fin's part of Eq. (23), -rho C_DF0 S u_F |u_F| / 2, at its reference point.
     #[inline]
     pub fn axial_drag(&self, rho: f64, f: &FinFlow) -> Wrench {
-        let fx = super::axial_drag::axial_drag(rho, self.axial_cd_area_m2, f.u);
-        Wrench::at(Vector3::new(fx, 0.0, 0.0), &self.geom.reference_point_m)
+        self.axial_unit * super::axial_drag::axial_drag(rho, self.axial_cd_area_m2, f.u)
     }
 }

@@ -74,6 +74,17 @@ impl std::ops::Add for Wrench {
     }
 }
 
+impl std::ops::Mul<f64> for Wrench {
+    type Output = Wrench;
+    #[inline]
+    fn mul(self, k: f64) -> Wrench {
+        Wrench {
+            force: self.force * k,
+            moment: self.moment * k,
+        }
+    }
+}
+
 impl std::ops::AddAssign for Wrench {
     #[inline]
     fn add_assign(&mut self, o: Wrench) {

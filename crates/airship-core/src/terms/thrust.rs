@@ -31,7 +31,7 @@ impl Thruster {
     /// thrust line upwards: direction (cos mu, 0, -sin mu)).
     #[inline]
     pub fn eval(&self, thrust_cmd_n: f64, vector_cmd_rad: f64) -> Wrench {
-        self.eval_with(thrust_cmd_n, self.vector_angle(vector_cmd_rad).sin_cos())
+        self.eval_with(thrust_cmd_n, crate::fastmath::sin_cos(self.vector_angle(vector_cmd_rad)))
     }
 
     /// The vectoring angle this thruster takes for a command (clamped to its range).
@@ -44,7 +44,12 @@ impl Thruster {
     #[inline]
     pub fn eval_with(&self, thrust_cmd_n: f64, (s, c): (f64, f64)) -> Wrench {
         let t = (self.share * thrust_cmd_n).clamp(0.0, self.max_thrust_n);
-        Wrench::at(Vector3::new(t * c, 0.0, -t * s), &self.position_m)
+        let (fx, fz, r) = (t * c, -t * s, &self.position_m);
+        // r x (fx, 0, fz), written out: the zero component is not free in IEEE arithmetic.
+        Wrench {
+            force: Vector3::new(fx, 0.0, fz),
+            moment: Vector3::new(r.y * fz, r.z * fx - r.x * fz, -r.y * fx),
+        }
     }
 }
 
