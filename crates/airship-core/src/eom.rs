@@ -323,9 +323,18 @@ impl Model {
         let still_air = wind_b == Vector3::zeros();
         if !S::ITEMISED && still_air {
             // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity.
+            let v = &air.v_air;
+            let w = &air.omega;
+            let ph = self
+                .total_mass
+                .apply(&Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z));
             sink.add(
                 Term::AddedMassCoupling,
-                added_mass::coupling(&self.total_mass_blocks, &air),
+                added_mass::kirchhoff(
+                    &air,
+                    &Vector3::new(ph[0], ph[1], ph[2]),
+                    &Vector3::new(ph[3], ph[4], ph[5]),
+                ),
             );
         } else {
             sink.add(
@@ -378,7 +387,7 @@ impl Model {
     /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.
     #[inline]
     pub fn accelerations(&self, s: &State, u: &Inputs) -> Vector6<f64> {
-        self.total_mass_inverse * self.total_wrench(s, u).to_vector()
+        self.total_mass_inverse_op.apply(&self.total_wrench(s, u).to_vector())
     }
 
     /// The full state derivative.
@@ -392,7 +401,7 @@ impl Model {
     pub fn derivative_cached(&self, s: &State, u: &Inputs, cache: &mut ControlCache) -> StateDot {
         let mut w = Wrench::ZERO;
         self.evaluate_cached(s, u, cache, &mut w);
-        self.state_dot(s, &(self.total_mass_inverse * w.to_vector()))
+        self.state_dot(s, &self.total_mass_inverse_op.apply(&w.to_vector()))
     }
 
     #[inline]

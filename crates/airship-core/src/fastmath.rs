@@ -3,7 +3,7 @@
 //! The polynomials, rational approximations and range reductions are those of the Cephes library
 //! (S. L. Moshier, public domain), accurate to double precision: tested against `std`.
 
-const T3P8: f64 = 2.414_213_562_373_095_0; // tan(3 pi / 8)
+const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
 const MOREBITS: f64 = 6.123_233_995_736_766e-17;
 const P: [f64; 5] = [
     -8.750_608_600_031_904e-1,
@@ -60,7 +60,7 @@ const COS: [f64; 6] = [
     4.166_666_666_666_659e-2,
 ];
 // pi/2 in three parts (Cephes' DP1..DP3 doubled): k * PIO2_1 is exact for the |k| used here.
-const PIO2_1: f64 = 1.570_796_251_296_997_1;
+const PIO2_1: f64 = 1.570_796_251_296_997;
 const PIO2_2: f64 = 7.549_789_415_861_596e-8;
 const PIO2_3: f64 = 5.390_302_858_158_119e-15;
 

@@ -73,11 +73,31 @@ pub struct FinGeometry {
     planform: Vec<(f64, f64, f64)>,
 }
 
+/// (sin, cos) of an angle in degrees, exact at multiples of 90 and with exactly mirrored values in
+/// every quadrant, so that symmetric tails give exactly symmetric (decoupled) matrices.
+pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
+    let d = deg.rem_euclid(360.0);
+    let quadrant = (d / 90.0).floor();
+    let rest = d - 90.0 * quadrant;
+    let (s, c) = if rest == 0.0 {
+        (0.0, 1.0)
+    } else {
+        rest.to_radians().sin_cos()
+    };
+    match quadrant as i32 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 impl FinGeometry {
     pub fn new(spec: &FinSpec, hull: &Hull) -> FinGeometry {
         let phi = spec.roll_angle_deg.to_radians();
-        let normal = Vector3::new(0.0, phi.cos(), -phi.sin());
-        let span_dir = Vector3::new(0.0, phi.sin(), phi.cos());
+        let (sin_phi, cos_phi) = sin_cos_deg(spec.roll_angle_deg);
+        let normal = Vector3::new(0.0, cos_phi, -sin_phi);
+        let span_dir = Vector3::new(0.0, sin_phi, cos_phi);
         let s_root = hull.radius(spec.root_le_station_m + 0.5 * spec.root_chord_m);
         let s_tip = s_root + spec.span_m;
         let tan_le = spec.le_sweep_deg.to_radians().tan();
@@ -195,4 +215,27 @@ impl FinGeometry {
 pub fn downwash_element(delta_aft: f64, s: f64) -> f64 {
     let d = (delta_aft * delta_aft + s * s).sqrt();
     (1.0 + delta_aft / d) / (8.0 * PI * s * s)
+}
+
+#[cfg(test)]
+mod sin_cos_deg_tests {
+    use super::sin_cos_deg;
+
+    #[test]
+    fn exact_at_right_angles_and_mirrored_between_quadrants() {
+        assert_eq!(sin_cos_deg(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos_deg(90.0), (1.0, -0.0));
+        assert_eq!(sin_cos_deg(180.0).0, -0.0);
+        assert_eq!(sin_cos_deg(270.0), (-1.0, 0.0));
+        assert_eq!(sin_cos_deg(-90.0), (-1.0, 0.0));
+        let (s, c) = sin_cos_deg(45.0);
+        assert_eq!(sin_cos_deg(135.0), (c, -s));
+        assert_eq!(sin_cos_deg(225.0), (-s, -c));
+        assert_eq!(sin_cos_deg(315.0), (-c, s));
+        for d in [-400.0, -33.0, 12.5, 100.0, 719.0] {
+            let (s, c) = sin_cos_deg(d);
+            let r: f64 = f64::to_radians(d);
+            assert!((s - r.sin()).abs() < 1e-15 && (c - r.cos()).abs() < 1e-15, "{d}");
+        }
+    }
 }

@@ -11,7 +11,7 @@ use crate::terms::fin_normal::FinAero;
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
 use crate::vehicle::{InertiaPoint, SpecError, VehicleSpec};
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// One fin with everything its terms need.
 #[derive(Debug, Clone)]
@@ -44,9 +44,11 @@ pub struct Model {
     /// M_A = M_AH + M_AF (Eq. 7).
     pub added_mass: Matrix6<f64>,
     pub added_mass_blocks: Blocks,
-    /// Blocks of M + M_A: without wind, the rigid-body inertial terms and the added-mass coupling
-    /// are one Kirchhoff expression in it.
-    pub total_mass_blocks: Blocks,
+    /// M + M_A: without wind, the rigid-body inertial terms and the added-mass coupling are one
+    /// Kirchhoff expression in it.
+    pub total_mass: SplitMatrix6,
+    /// (M + M_A)^-1 as applied on the derivative path.
+    pub total_mass_inverse_op: SplitMatrix6,
     /// (M + M_A)^-1.
     pub total_mass_inverse: Matrix6<f64>,
     pub crossflow: CrossflowGeometry,
@@ -54,6 +56,48 @@ pub struct Model {
     pub hull_axial_cd_area_m2: f64,
     pub fins: Vec<FinModel>,
     pub thrusters: Vec<Thruster>,
+}
+
+/// A 6x6 matrix in u v w p q r order, applied as two 3x3 blocks when it does not couple the
+/// longitudinal (u, w, q) and lateral (v, p, r) motions, as for any vehicle symmetric about its
+/// x-z plane: half the multiplications on the derivative path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitMatrix6 {
+    pub full: Matrix6<f64>,
+    /// (longitudinal, lateral) blocks, when every cross entry is exactly zero.
+    split: Option<(Matrix3<f64>, Matrix3<f64>)>,
+}
+
+const LON: [usize; 3] = [0, 2, 4];
+const LAT: [usize; 3] = [1, 3, 5];
+
+impl SplitMatrix6 {
+    pub fn new(full: Matrix6<f64>) -> Self {
+        let decoupled = LON
+            .iter()
+            .all(|&i| LAT.iter().all(|&j| full[(i, j)] == 0.0 && full[(j, i)] == 0.0));
+        let block = |ix: &[usize; 3]| Matrix3::from_fn(|r, c| full[(ix[r], ix[c])]);
+        SplitMatrix6 {
+            split: decoupled.then(|| (block(&LON), block(&LAT))),
+            full,
+        }
+    }
+
+    pub fn is_split(&self) -> bool {
+        self.split.is_some()
+    }
+
+    #[inline(always)]
+    pub fn apply(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        match &self.split {
+            Some((lon, lat)) => {
+                let a = lon * Vector3::new(x[0], x[2], x[4]);
+                let b = lat * Vector3::new(x[1], x[3], x[5]);
+                Vector6::new(a[0], b[0], a[1], b[1], a[2], b[2])
+            }
+            None => self.full * x,
+        }
+    }
 }
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
@@ -240,7 +284,8 @@ impl Model {
             added_mass_hull,
             added_mass_fins,
             added_mass_blocks: Blocks::of(&added_mass),
-            total_mass_blocks: Blocks::of(&(mass_matrix + added_mass)),
+            total_mass: SplitMatrix6::new(mass_matrix + added_mass),
+            total_mass_inverse_op: SplitMatrix6::new(total_mass_inverse),
             added_mass,
             total_mass_inverse,
             crossflow,

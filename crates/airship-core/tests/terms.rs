@@ -729,3 +729,29 @@ fn fin_incidence_is_atan2_clamped_at_stall() {
         );
     }
 }
+
+#[test]
+fn symmetric_vehicles_have_exactly_decoupled_mass_matrices() {
+    // A vehicle symmetric about its x-z plane cannot couple longitudinal (u, w, q) and lateral
+    // (v, p, r) accelerations. With fin normals exact at right angles the zeros are exact, and the
+    // derivative path applies M + M_A and its inverse as two 3x3 blocks.
+    use airship_core::model::SplitMatrix6;
+    for m in [common::skyship(), common::lotte(), common::ellipsoid()] {
+        assert!(m.total_mass.is_split(), "{}", m.spec.name);
+        assert!(m.total_mass_inverse_op.is_split(), "{}", m.spec.name);
+    }
+    // The split product equals the full one; an asymmetric matrix is not split.
+    let m = common::skyship();
+    let x = nalgebra::Vector6::new(1.0, -2.0, 3.0, -0.5, 0.25, 0.7);
+    let full = m.total_mass_inverse * x;
+    assert!((m.total_mass_inverse_op.apply(&x) - full).norm() <= 1e-15 * full.norm());
+    let mut a = m.total_mass.full;
+    a[(0, 1)] = 1.0;
+    let op = SplitMatrix6::new(a);
+    assert!(!op.is_split());
+    assert_eq!(op.apply(&x), a * x);
+    // A CG off the plane of symmetry couples them.
+    let mut spec = common::skyship_spec();
+    spec.mass.cg_m[1] = 0.3;
+    assert!(!Model::new(&spec).unwrap().total_mass.is_split());
+}

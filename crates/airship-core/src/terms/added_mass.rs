@@ -91,14 +91,21 @@ impl Blocks {
 /// Velocity-coupling part of Eq. (6), with v the velocity relative to the air:
 /// force  -w x (M11 v + M12 w),  moment  -v x (M11 v + M12 w) - w x (M21 v + M22 w).
 /// In steady translation only -v x (M11 v) remains: the Munk moment.
-#[inline]
+#[inline(always)]
 pub fn coupling(b: &Blocks, air: &AirMotion) -> Wrench {
     let (v, w) = (&air.v_air, &air.omega);
     let p = b.m11 * v + b.m12 * w;
     let h = b.m21 * v + b.m22 * w;
+    kirchhoff(air, &p, &h)
+}
+
+/// The same from the momentum p and angular momentum h already formed: -w x p, -v x p - w x h.
+#[inline(always)]
+pub fn kirchhoff(air: &AirMotion, p: &Vector3<f64>, h: &Vector3<f64>) -> Wrench {
+    let (v, w) = (&air.v_air, &air.omega);
     Wrench {
-        force: -w.cross(&p),
-        moment: -v.cross(&p) - w.cross(&h),
+        force: -w.cross(p),
+        moment: -v.cross(p) - w.cross(h),
     }
 }
 
