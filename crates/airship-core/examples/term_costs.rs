@@ -40,6 +40,11 @@ fn main() {
         }};
     }
     t!("derivative", m.derivative(black_box(&s), black_box(&u)));
+    let mut cache = airship_core::ControlCache::new(&m);
+    t!(
+        "derivative, inputs cached",
+        m.derivative_cached(black_box(&s), black_box(&u), &mut cache)
+    );
     t!("terms", m.terms(black_box(&s), black_box(&u)));
     t!(
         "gravity",

@@ -16,6 +16,7 @@
 
 use crate::model::Model;
 use crate::terms::control_surface::{FlapCoefficients, SurfaceCommands};
+use crate::terms::fin_normal::FinFlow;
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
@@ -359,20 +360,27 @@ impl Model {
             );
         }
         sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
-        for fin in &self.fins {
-            let flow = fin.aero.flow(rho, &air);
-            let c = fin.aero.lift_scale(&flow);
-            if S::ITEMISED {
-                sink.add(Term::FinNormal, fin.aero.normal_unit * c);
-                sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
-            } else {
-                sink.add(Term::FinNormal, fin.lift_unit * c);
+        // Flows first, a few fins at a time: their arctangents are independent and overlap.
+        const BATCH: usize = 4;
+        for fins in self.fins.chunks(BATCH) {
+            let mut flows = [FinFlow::default(); BATCH];
+            for (fl, fin) in flows.iter_mut().zip(fins) {
+                *fl = fin.aero.flow(rho, &air);
             }
-            sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, &flow));
-            if let Some(flap) = &fin.flap {
-                let k = flap_coefficients(flap);
-                if k.delta_rad != 0.0 {
-                    sink.add(Term::ControlSurfaces, flap.force(rho, &flow, &k));
+            for (flow, fin) in flows.iter().zip(fins) {
+                let c = fin.aero.lift_scale(flow);
+                if S::ITEMISED {
+                    sink.add(Term::FinNormal, fin.aero.normal_unit * c);
+                    sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
+                } else {
+                    sink.add(Term::FinNormal, fin.lift_unit * c);
+                }
+                sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
+                if let Some(flap) = &fin.flap {
+                    let k = flap_coefficients(flap);
+                    if k.delta_rad != 0.0 {
+                        sink.add(Term::ControlSurfaces, flap.force(rho, flow, &k));
+                    }
                 }
             }
         }

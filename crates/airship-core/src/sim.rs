@@ -313,13 +313,15 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
-/// One RK4 step of the state vector (the quaternion is renormalised after the step).
+/// One RK4 step of the state vector from t to t_next (the quaternion is renormalised after the
+/// step).
 #[inline]
-fn rk4_step(ev: &mut Evaluator, t: f64, x: &StateVector, h: f64) -> StateVector {
+fn rk4_step(ev: &mut Evaluator, t: f64, t_next: f64, x: &StateVector) -> StateVector {
+    let h = t_next - t;
     let k1 = ev.deriv(t, x);
     let k2 = ev.deriv(t + 0.5 * h, &(x + 0.5 * h * k1));
     let k3 = ev.deriv(t + 0.5 * h, &(x + 0.5 * h * k2));
-    let k4 = ev.deriv(t + h, &(x + h * k3));
+    let k4 = ev.deriv(t_next, &(x + h * k3));
     let mut xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     normalise_quaternion(&mut xn);
     xn
@@ -343,15 +345,47 @@ pub fn simulate(
     duration_s: f64,
     mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
 ) -> Result<SimStats, SimError> {
+    run(m, initial, plan, integrator, duration_s, |t, x, ev| {
+        let s = from_vector(x);
+        let u = ev.inputs(t, &s);
+        observe(t, &s, &u)
+    })
+}
+
+/// Fly a plan and return only the final state (and the integrator's statistics).
+pub fn fly(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+) -> Result<(State, SimStats), SimError> {
+    let mut last = to_vector(initial);
+    let stats = run(m, initial, plan, integrator, duration_s, |_, x, _| {
+        last = *x;
+        true
+    })?;
+    Ok((from_vector(&last), stats))
+}
+
+/// The integration loop; the observer sees the state vector and can ask the evaluator for the
+/// inputs (so a caller that does not need them does not pay for them).
+fn run(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+    mut observe: impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
+) -> Result<SimStats, SimError> {
     let mut x = to_vector(initial);
-    let mut t = 0.0;
     let mut stats = SimStats {
         steps: 0,
         rejected: 0,
         derivative_evaluations: 0,
     };
-    let s0 = from_vector(&x);
-    if !observe(t, &s0, &plan.at(m, t, &s0)) {
+    let mut ev = Evaluator::new(m, plan);
+    if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
     let check = |t: f64, x: &StateVector| -> Result<(), SimError> {
@@ -367,15 +401,16 @@ pub fn simulate(
     match integrator {
         Integrator::Rk4 { step_s } => {
             let n = (duration_s / step_s).round() as usize;
-            let mut ev = Evaluator::new(m, plan);
+            let mut t = 0.0;
             for k in 1..=n {
-                x = rk4_step(&mut ev, t, &x, step_s);
-                t = k as f64 * step_s;
+                // The step ends on the grid time k h (not the accumulated t + h).
+                let t_next = k as f64 * step_s;
+                x = rk4_step(&mut ev, t, t_next, &x);
+                t = t_next;
                 stats.steps += 1;
                 stats.derivative_evaluations += 4;
                 check(t, &x)?;
-                let s = from_vector(&x);
-                if !observe(t, &s, &plan.at(m, t, &s)) {
+                if !observe(t, &x, &mut ev) {
                     break;
                 }
             }
@@ -386,7 +421,7 @@ pub fn simulate(
             max_step_s,
         } => {
             dopri5(
-                &mut Evaluator::new(m, plan),
+                &mut ev,
                 &mut x,
                 duration_s,
                 rtol,
@@ -399,22 +434,6 @@ pub fn simulate(
         }
     }
     Ok(stats)
-}
-
-/// Fly a plan and return only the final state (and the integrator's statistics).
-pub fn fly(
-    m: &Model,
-    initial: &State,
-    plan: &InputPlan,
-    integrator: Integrator,
-    duration_s: f64,
-) -> Result<(State, SimStats), SimError> {
-    let mut last = *initial;
-    let stats = simulate(m, initial, plan, integrator, duration_s, |_, s, _| {
-        last = *s;
-        true
-    })?;
-    Ok((last, stats))
 }
 
 // Dormand-Prince 5(4) tableau.
@@ -477,7 +496,7 @@ fn dopri5(
     atol: f64,
     max_step: f64,
     stats: &mut SimStats,
-    observe: &mut impl FnMut(f64, &State, &Inputs) -> bool,
+    observe: &mut impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
     check: &impl Fn(f64, &StateVector) -> Result<(), SimError>,
 ) -> Result<(), SimError> {
     let mut t = 0.0;
@@ -524,8 +543,7 @@ fn dopri5(
             k[0] = ev.deriv(t, x);
             stats.derivative_evaluations += 1;
             stats.steps += 1;
-            let s = from_vector(x);
-            if !observe(t, &s, &ev.plan.at(ev.m, t, &s)) {
+            if !observe(t, x, ev) {
                 return Ok(());
             }
         } else {
