@@ -300,27 +300,12 @@ impl Model {
         thrust: Wrench,
         sink: &mut S,
     ) {
-        // Third row of the body-to-NED rotation, i.e. R^T e_z, from the quaternion directly.
-        let q = s.attitude.quaternion();
-        let down = Vector3::new(
-            2.0 * (q.i * q.k - q.w * q.j),
-            2.0 * (q.j * q.k + q.w * q.i),
-            q.w * q.w - q.i * q.i - q.j * q.j + q.k * q.k,
-        );
         let wind_b = self.wind_body(s);
         let air = AirMotion {
             v_air: s.velocity_m_s - wind_b,
             omega: s.omega_rad_s,
         };
         let rho = self.rho;
-        sink.add(
-            Term::Gravity,
-            gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
-        );
-        sink.add(
-            Term::Buoyancy,
-            gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
-        );
         let still_air = wind_b == Vector3::zeros();
         if !S::ITEMISED && still_air {
             // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity.
@@ -360,7 +345,14 @@ impl Model {
             );
         }
         sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
-        // Flows first, a few fins at a time: their arctangents are independent and overlap.
+        sink.add(
+            Term::AxialDragHull,
+            axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
+        );
+        sink.add(Term::Thrust, thrust);
+        sink.add(Term::External, u.external);
+        // Flows first, a few fins at a time: their arctangents are independent and overlap. The
+        // terms that do not need the incidence go in before those that do.
         const BATCH: usize = 4;
         for fins in self.fins.chunks(BATCH) {
             let mut flows = [FinFlow::default(); BATCH];
@@ -368,13 +360,6 @@ impl Model {
                 *fl = fin.aero.flow(rho, &air);
             }
             for (flow, fin) in flows.iter().zip(fins) {
-                let c = fin.aero.lift_scale(flow);
-                if S::ITEMISED {
-                    sink.add(Term::FinNormal, fin.aero.normal_unit * c);
-                    sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
-                } else {
-                    sink.add(Term::FinNormal, fin.lift_unit * c);
-                }
                 sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
                 if let Some(flap) = &fin.flap {
                     let k = flap_coefficients(flap);
@@ -383,13 +368,36 @@ impl Model {
                     }
                 }
             }
+            let mut lift = Wrench::ZERO;
+            for (flow, fin) in flows.iter().zip(fins) {
+                let c = fin.aero.lift_scale(flow);
+                if S::ITEMISED {
+                    sink.add(Term::FinNormal, fin.aero.normal_unit * c);
+                    sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
+                } else {
+                    lift += fin.lift_unit * c;
+                }
+            }
+            if !S::ITEMISED {
+                sink.add(Term::FinNormal, lift);
+            }
         }
-        sink.add(
-            Term::AxialDragHull,
-            axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
+        // Third row of the body-to-NED rotation, i.e. R^T e_z, from the quaternion directly. Last,
+        // because the attitude is the last part of the state to be ready (it is renormalised).
+        let q = s.attitude.quaternion();
+        let down = Vector3::new(
+            2.0 * (q.i * q.k - q.w * q.j),
+            2.0 * (q.j * q.k + q.w * q.i),
+            q.w * q.w - q.i * q.i - q.j * q.j + q.k * q.k,
         );
-        sink.add(Term::Thrust, thrust);
-        sink.add(Term::External, u.external);
+        sink.add(
+            Term::Gravity,
+            gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
+        );
+        sink.add(
+            Term::Buoyancy,
+            gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
+        );
     }
 
     /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.

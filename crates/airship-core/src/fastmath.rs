@@ -20,6 +20,18 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
+/// Largest |x| for which [`atan_small`] needs no range reduction.
+pub const ATAN_SMALL_MAX: f64 = 0.66;
+
+/// atan(x) for |x| <= ATAN_SMALL_MAX: the core of [`atan`] without its range reduction.
+#[inline]
+pub fn atan_small(x: f64) -> f64 {
+    let z = x * x;
+    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    x * (z * p / q) + x
+}
+
 /// atan(x) for finite x.
 #[inline]
 pub fn atan(x: f64) -> f64 {
@@ -98,6 +110,16 @@ mod tests {
         }
         assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst}");
         assert_eq!(super::atan(0.0), 0.0);
+        // The unreduced core on its range, and odd.
+        let mut worst: f64 = 0.0;
+        for i in 1..=66_000 {
+            let x = i as f64 * 1e-5;
+            let (a, b) = (super::atan_small(x), x.atan());
+            worst = worst.max((a - b).abs() / b);
+            assert_eq!(super::atan_small(-x), -a);
+        }
+        assert!(worst < 4.0 * f64::EPSILON, "atan_small: worst relative error {worst}");
+        assert_eq!(super::atan_small(0.0), 0.0);
     }
 
     #[test]

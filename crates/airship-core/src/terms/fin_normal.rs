@@ -79,6 +79,9 @@ impl FinAero {
             0.0
         } else if v_n.abs() >= ua * self.tan_stall {
             self.stall_rad.copysign(v_n)
+        } else if self.tan_stall <= fastmath::ATAN_SMALL_MAX {
+            // |v_n / u| < tan(stall) <= 0.66: no range reduction needed.
+            fastmath::atan_small(v_n / ua)
         } else {
             fastmath::atan(v_n / ua)
         };
