@@ -16,7 +16,7 @@
 
 use crate::model::Model;
 use crate::terms::control_surface::{FlapCoefficients, SurfaceCommands};
-use crate::terms::fin_normal::FinFlow;
+use crate::terms::fin_normal::{FinBatch, FinFlow};
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
@@ -353,12 +353,17 @@ impl Model {
         sink.add(Term::External, u.external);
         // Flows first, a few fins at a time: their arctangents are independent and overlap. The
         // terms that do not need the incidence go in before those that do.
-        const BATCH: usize = 4;
-        for fins in self.fins.chunks(BATCH) {
-            let mut flows = [FinFlow::default(); BATCH];
-            for (fl, fin) in flows.iter_mut().zip(fins) {
-                *fl = fin.aero.flow(rho, &air);
-            }
+        for (fins, batch) in self.fins.chunks(FinBatch::LANES).zip(&self.fin_batches) {
+            let flows = match batch {
+                Some(b) => b.flows(rho, &air),
+                None => {
+                    let mut flows = [FinFlow::default(); FinBatch::LANES];
+                    for (fl, fin) in flows.iter_mut().zip(fins) {
+                        *fl = fin.aero.flow(rho, &air);
+                    }
+                    flows
+                }
+            };
             for (flow, fin) in flows.iter().zip(fins) {
                 sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
                 if let Some(flap) = &fin.flap {

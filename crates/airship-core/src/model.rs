@@ -7,7 +7,7 @@ use crate::hull::Hull;
 use crate::terms::added_mass::{self, Blocks};
 use crate::terms::control_surface::{Flap, SurfaceCommands};
 use crate::terms::fin_downwash::DownwashGeometry;
-use crate::terms::fin_normal::FinAero;
+use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
 use crate::vehicle::{InertiaPoint, SpecError, VehicleSpec};
@@ -55,6 +55,8 @@ pub struct Model {
     /// C_DH0 S_H (m^2).
     pub hull_axial_cd_area_m2: f64,
     pub fins: Vec<FinModel>,
+    /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
+    pub fin_batches: Vec<Option<FinBatch>>,
     pub thrusters: Vec<Thruster>,
 }
 
@@ -290,6 +292,10 @@ impl Model {
             total_mass_inverse,
             crossflow,
             hull_axial_cd_area_m2: ae.hull_axial_drag_coefficient * hull_area,
+            fin_batches: fins
+                .chunks(FinBatch::LANES)
+                .map(|c| FinBatch::new(c.iter().map(|f| &f.aero)))
+                .collect(),
             fins,
             thrusters: spec.thrusters.iter().map(Thruster::new).collect(),
             hull,

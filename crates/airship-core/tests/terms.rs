@@ -755,3 +755,42 @@ fn symmetric_vehicles_have_exactly_decoupled_mass_matrices() {
     spec.mass.cg_m[1] = 0.3;
     assert!(!Model::new(&spec).unwrap().total_mass.is_split());
 }
+
+#[test]
+fn batched_fin_flows_match_the_per_fin_flow() {
+    // The derivative path computes the fins' flows four at a time (packed SSE2 on x86-64). They must
+    // equal FinAero::flow: u, v_n and q0 to rounding of the regrouped dot product, alpha to a few
+    // ulps (the clamp acts on the tangent, not the angle), over forward, reverse, hover, stalled and
+    // zero-incidence flows; and the packed lanes must equal the scalar reference bit for bit.
+    use airship_core::terms::fin_normal::FinBatch;
+    let m = common::skyship();
+    let batch = m.fin_batches[0].as_ref().expect("Skyship fins stall at 25 deg: batched");
+    assert_eq!(batch.len, 4);
+    let cases = [
+        ([12.0, 0.4, -0.3], [0.01, -0.02, 0.03]),
+        ([-4.0, 1.5, 2.0], [0.0, 0.05, -0.1]),
+        ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+        ([0.0, 0.0, 0.5], [0.0, 0.0, 0.0]),
+        ([3.0, -9.0, 12.0], [0.2, -0.3, 0.1]),
+        ([25.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+        ([1e-12, 1e-14, -1e-13], [1e-15, 0.0, 0.0]),
+    ];
+    for (v, w) in cases {
+        let a = air(v, w);
+        let flows = batch.flows(1.225, &a);
+        for (i, fin) in m.fins.iter().enumerate() {
+            let want = fin.aero.flow(1.225, &a);
+            let got = flows[i];
+            let tol = 1e-15 * (1.0 + want.u.abs() + want.v_n.abs());
+            assert!((got.u - want.u).abs() <= tol && (got.v_n - want.v_n).abs() <= tol);
+            assert!((got.q0 - want.q0).abs() <= 1e-14 * (1.0 + want.q0));
+            assert!((got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON, "{v:?} {w:?} fin {i}");
+        }
+        #[cfg(target_arch = "x86_64")]
+        assert_eq!(batch.lanes_sse2(&a), batch.lanes_scalar(&a));
+    }
+    // A fin that stalls above 33 deg keeps its batch on the per-fin path.
+    let mut spec = common::skyship_spec();
+    spec.fins[1].stall_angle_deg = 40.0;
+    assert!(Model::new(&spec).unwrap().fin_batches[0].is_none());
+}

@@ -93,6 +93,12 @@ impl FinAero {
         }
     }
 
+    /// The stall clamp on the tangent, for [`FinBatch`]: exact to rounding only when no range
+    /// reduction is needed.
+    fn batchable(&self) -> bool {
+        self.tan_stall <= fastmath::ATAN_SMALL_MAX && self.geom.normal.x == 0.0
+    }
+
     /// The scale c = -q0 (C_La/C_la) alpha_F shared by the normal force and the induced hull force.
     #[inline]
     pub fn lift_scale(&self, f: &FinFlow) -> f64 {
@@ -109,5 +115,160 @@ impl FinAero {
     #[inline]
     pub fn axial_drag(&self, rho: f64, f: &FinFlow) -> Wrench {
         self.axial_unit * super::axial_drag::axial_drag(rho, self.axial_cd_area_m2, f.u)
+    }
+}
+
+/// Up to [`FinBatch::LANES`] fins' flow geometry side by side, so that the flows and incidences of a
+/// whole batch are straight-line arithmetic over arrays that the compiler turns into packed
+/// instructions. Only for fins that stall below atan(0.66) = 33 deg: the incidence is then the
+/// unreduced arctangent of the tangent clamped to +-tan(stall) (u = 0 gives +-inf, clamped;
+/// v_n = 0 gives 0), equal to [`FinAero::flow`] to rounding.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinBatch {
+    pub len: usize,
+    r_y: [f64; FinBatch::LANES],
+    r_z: [f64; FinBatch::LANES],
+    n_y: [f64; FinBatch::LANES],
+    n_z: [f64; FinBatch::LANES],
+    arm_x: [f64; FinBatch::LANES],
+    arm_y: [f64; FinBatch::LANES],
+    arm_z: [f64; FinBatch::LANES],
+    tan_stall: [f64; FinBatch::LANES],
+}
+
+impl FinBatch {
+    pub const LANES: usize = 4;
+
+    /// None if there are too many fins or one of them cannot be batched.
+    pub fn new<'a>(fins: impl IntoIterator<Item = &'a FinAero>) -> Option<FinBatch> {
+        let z = [0.0; FinBatch::LANES];
+        let mut b = FinBatch {
+            len: 0,
+            r_y: z,
+            r_z: z,
+            n_y: z,
+            n_z: z,
+            arm_x: z,
+            arm_y: z,
+            arm_z: z,
+            tan_stall: z,
+        };
+        for f in fins {
+            if b.len == FinBatch::LANES || !f.batchable() {
+                return None;
+            }
+            let i = b.len;
+            let r = &f.geom.reference_point_m;
+            (b.r_y[i], b.r_z[i]) = (r.y, r.z);
+            (b.n_y[i], b.n_z[i]) = (f.geom.normal.y, f.geom.normal.z);
+            (b.arm_x[i], b.arm_y[i], b.arm_z[i]) = (f.normal_arm.x, f.normal_arm.y, f.normal_arm.z);
+            b.tan_stall[i] = f.tan_stall;
+            b.len += 1;
+        }
+        Some(b)
+    }
+
+    /// The flows of the batch's fins (lanes past `len` are meaningless).
+    #[inline(always)]
+    pub fn flows(&self, rho: f64, air: &AirMotion) -> [FinFlow; FinBatch::LANES] {
+        #[cfg(target_arch = "x86_64")]
+        let (u, v_n, alpha) = self.lanes_sse2(air);
+        #[cfg(not(target_arch = "x86_64"))]
+        let (u, v_n, alpha) = self.lanes_scalar(air);
+        std::array::from_fn(|i| FinFlow {
+            u: u[i],
+            v_n: v_n[i],
+            q0: 0.5 * rho * (u[i] * u[i] + v_n[i] * v_n[i]),
+            alpha: alpha[i],
+        })
+    }
+
+    /// (u, v_n, alpha) per lane, one lane at a time: the reference for the packed version.
+    #[inline(always)]
+    pub fn lanes_scalar(&self, air: &AirMotion) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        let (v, w) = (&air.v_air, &air.omega);
+        let mut out = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for i in 0..FinBatch::LANES {
+            let u = v.x + (w.y * self.r_z[i] - w.z * self.r_y[i]);
+            let v_n = (self.n_y[i] * v.y + self.n_z[i] * v.z)
+                + ((self.arm_x[i] * w.x + self.arm_y[i] * w.y) + self.arm_z[i] * w.z);
+            let t = v_n / u.abs().max(f64::MIN_POSITIVE);
+            // max/min in the order of the packed maxpd/minpd, which return the second operand
+            // when the first is NaN (q0 carries the NaN then).
+            let t = lane_min(lane_max(t, -self.tan_stall[i]), self.tan_stall[i]);
+            out.0[i] = u;
+            out.1[i] = v_n;
+            out.2[i] = fastmath::atan_small(t);
+        }
+        out
+    }
+
+    /// The same with SSE2 (always present on x86-64), two lanes per instruction.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub fn lanes_sse2(&self, air: &AirMotion) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        use std::arch::x86_64::*;
+        let (v, w) = (&air.v_air, &air.omega);
+        let mut out = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores are unaligned ones of
+        // two f64 within arrays of four.
+        unsafe {
+            let ld = |a: &[f64; 4], i: usize| _mm_loadu_pd(a.as_ptr().add(i));
+            let (vx, vy, vz) = (_mm_set1_pd(v.x), _mm_set1_pd(v.y), _mm_set1_pd(v.z));
+            let (wx, wy, wz) = (_mm_set1_pd(w.x), _mm_set1_pd(w.y), _mm_set1_pd(w.z));
+            let sign = _mm_set1_pd(-0.0);
+            let tiny = _mm_set1_pd(f64::MIN_POSITIVE);
+            let c = |x: f64| _mm_set1_pd(x);
+            for i in [0, 2] {
+                let u = _mm_add_pd(
+                    vx,
+                    _mm_sub_pd(_mm_mul_pd(wy, ld(&self.r_z, i)), _mm_mul_pd(wz, ld(&self.r_y, i))),
+                );
+                let vn = _mm_add_pd(
+                    _mm_add_pd(_mm_mul_pd(ld(&self.n_y, i), vy), _mm_mul_pd(ld(&self.n_z, i), vz)),
+                    _mm_add_pd(
+                        _mm_add_pd(
+                            _mm_mul_pd(ld(&self.arm_x, i), wx),
+                            _mm_mul_pd(ld(&self.arm_y, i), wy),
+                        ),
+                        _mm_mul_pd(ld(&self.arm_z, i), wz),
+                    ),
+                );
+                let ua = _mm_max_pd(_mm_andnot_pd(sign, u), tiny);
+                let ts = ld(&self.tan_stall, i);
+                let t = _mm_min_pd(_mm_max_pd(_mm_div_pd(vn, ua), _mm_xor_pd(ts, sign)), ts);
+                // fastmath::atan_small, operation for operation.
+                let z = _mm_mul_pd(t, t);
+                let hp = |acc: __m128d, k: f64| _mm_add_pd(_mm_mul_pd(acc, z), c(k));
+                let p = hp(hp(hp(hp(c(fastmath::P[0]), fastmath::P[1]), fastmath::P[2]), fastmath::P[3]), fastmath::P[4]);
+                let q = hp(
+                    hp(hp(hp(_mm_add_pd(z, c(fastmath::Q[0])), fastmath::Q[1]), fastmath::Q[2]), fastmath::Q[3]),
+                    fastmath::Q[4],
+                );
+                let a = _mm_add_pd(_mm_mul_pd(t, _mm_div_pd(_mm_mul_pd(z, p), q)), t);
+                _mm_storeu_pd(out.0.as_mut_ptr().add(i), u);
+                _mm_storeu_pd(out.1.as_mut_ptr().add(i), vn);
+                _mm_storeu_pd(out.2.as_mut_ptr().add(i), a);
+            }
+        }
+        out
+    }
+}
+
+/// maxpd/minpd semantics: the second operand unless the first compares greater (less).
+#[inline(always)]
+fn lane_max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+#[inline(always)]
+fn lane_min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
     }
 }
