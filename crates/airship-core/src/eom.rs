@@ -408,7 +408,8 @@ impl Model {
     /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.
     #[inline]
     pub fn accelerations(&self, s: &State, u: &Inputs) -> Vector6<f64> {
-        self.total_mass_inverse_op.apply(&self.total_wrench(s, u).to_vector())
+        self.total_mass_inverse_op
+            .apply(&self.total_wrench(s, u).to_vector())
     }
 
     /// The full state derivative.

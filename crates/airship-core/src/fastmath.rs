@@ -118,7 +118,10 @@ mod tests {
             worst = worst.max((a - b).abs() / b);
             assert_eq!(super::atan_small(-x), -a);
         }
-        assert!(worst < 4.0 * f64::EPSILON, "atan_small: worst relative error {worst}");
+        assert!(
+            worst < 4.0 * f64::EPSILON,
+            "atan_small: worst relative error {worst}"
+        );
         assert_eq!(super::atan_small(0.0), 0.0);
     }
 
@@ -132,7 +135,10 @@ mod tests {
             ws = ws.max((s - x.sin()).abs());
             wc = wc.max((c - x.cos()).abs());
         }
-        assert!(ws < 2.0 * f64::EPSILON && wc < 2.0 * f64::EPSILON, "sin {ws:e} cos {wc:e}");
+        assert!(
+            ws < 2.0 * f64::EPSILON && wc < 2.0 * f64::EPSILON,
+            "sin {ws:e} cos {wc:e}"
+        );
         assert_eq!(super::sin_cos(0.0), (0.0, 1.0));
         // Relative accuracy near zero, where an absolute bound says nothing.
         let x = 1e-9;

@@ -235,7 +235,10 @@ mod sin_cos_deg_tests {
         for d in [-400.0, -33.0, 12.5, 100.0, 719.0] {
             let (s, c) = sin_cos_deg(d);
             let r: f64 = f64::to_radians(d);
-            assert!((s - r.sin()).abs() < 1e-15 && (c - r.cos()).abs() < 1e-15, "{d}");
+            assert!(
+                (s - r.sin()).abs() < 1e-15 && (c - r.cos()).abs() < 1e-15,
+                "{d}"
+            );
         }
     }
 }

@@ -75,9 +75,10 @@ const LAT: [usize; 3] = [1, 3, 5];
 
 impl SplitMatrix6 {
     pub fn new(full: Matrix6<f64>) -> Self {
-        let decoupled = LON
-            .iter()
-            .all(|&i| LAT.iter().all(|&j| full[(i, j)] == 0.0 && full[(j, i)] == 0.0));
+        let decoupled = LON.iter().all(|&i| {
+            LAT.iter()
+                .all(|&j| full[(i, j)] == 0.0 && full[(j, i)] == 0.0)
+        });
         let block = |ix: &[usize; 3]| Matrix3::from_fn(|r, c| full[(ix[r], ix[c])]);
         SplitMatrix6 {
             split: decoupled.then(|| (block(&LON), block(&LAT))),

@@ -220,15 +220,49 @@ impl InputPlan {
     pub fn depends_on_state(&self) -> bool {
         self.speed_hold.is_some()
     }
+
+    /// For a plan of steps and doublets only: the interval [a, b) around t over which the inputs
+    /// do not change (a may be -inf, b +inf). None for plans with anything else.
+    pub fn constant_interval(&self, t: f64) -> Option<(f64, f64)> {
+        if self.schedule.is_some() || self.speed_hold.is_some() {
+            return None;
+        }
+        let (mut a, mut b) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut edge = |e: f64| {
+            if e <= t {
+                a = a.max(e);
+            } else {
+                b = b.min(e);
+            }
+        };
+        for sig in &self.signals {
+            // The same expressions as Shape::value's comparisons, which are all t >= edge.
+            match sig.shape {
+                Shape::Step { start_s, .. } => edge(start_s),
+                Shape::Doublet {
+                    start_s,
+                    half_period_s,
+                    ..
+                } => {
+                    edge(start_s);
+                    edge(start_s + half_period_s);
+                    edge(start_s + 2.0 * half_period_s);
+                }
+                _ => return None,
+            }
+        }
+        Some((a, b))
+    }
 }
 
 /// What an integrator carries between evaluations: the model, the plan, the input-only parts of
-/// the last evaluation and, for time-only plans, the inputs at the last time asked for.
+/// the last evaluation and, for time-only plans, the last inputs with the times [a, b) they hold
+/// for (just t = a for plans that change continuously).
 struct Evaluator<'a> {
     m: &'a Model,
     plan: &'a InputPlan,
     cache: ControlCache,
-    last_inputs: Option<(f64, Inputs)>,
+    last_inputs: Option<(f64, f64, Inputs)>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -247,10 +281,11 @@ impl<'a> Evaluator<'a> {
             return self.plan.at(self.m, t, s);
         }
         match self.last_inputs {
-            Some((tl, u)) if tl == t => u,
+            Some((a, b, u)) if t == a || (a <= t && t < b) => u,
             _ => {
                 let u = self.plan.at(self.m, t, s);
-                self.last_inputs = Some((t, u));
+                let (a, b) = self.plan.constant_interval(t).unwrap_or((t, t));
+                self.last_inputs = Some((a, b, u));
                 u
             }
         }
@@ -262,12 +297,12 @@ impl<'a> Evaluator<'a> {
         let u = self.inputs(t, &s);
         let d = self.m.derivative_cached(&s, &u, &mut self.cache);
         let mut out = StateVector::zeros();
-    out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
-    out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
-    out[6] = d.attitude.w;
-    out[7] = d.attitude.i;
-    out[8] = d.attitude.j;
-    out[9] = d.attitude.k;
+        out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
+        out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
+        out[6] = d.attitude.w;
+        out[7] = d.attitude.i;
+        out[8] = d.attitude.j;
+        out[9] = d.attitude.k;
         out.fixed_rows_mut::<3>(10).copy_from(&d.position);
         out
     }

@@ -412,3 +412,74 @@ fn steady_wind_is_galilean() {
     assert!((b.position_ned_m - a.position_ned_m - w_ned * t).norm() < 1e-7);
     assert!(a.euler().2.abs() > 0.5, "the ship turned");
 }
+
+#[test]
+fn integrators_see_exactly_the_planned_inputs() {
+    // The integrators reuse inputs over the intervals where a plan of steps and doublets is
+    // constant (and at repeated times otherwise). Every step's inputs must still equal the plan's
+    // value at that time, at and around each edge, for both integrators and for a plan that
+    // changes continuously (ramp) as well.
+    let m = common::skyship();
+    let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
+    let sig = |command, shape| Signal { command, shape };
+    let stepped = InputPlan {
+        base: tr.inputs,
+        signals: vec![
+            sig(
+                sim::Command::Rudder,
+                Shape::Step {
+                    start_s: 0.35,
+                    value: 0.05,
+                },
+            ),
+            sig(
+                sim::Command::Elevator,
+                Shape::Doublet {
+                    start_s: 0.5,
+                    half_period_s: 0.25,
+                    amplitude: 0.1,
+                },
+            ),
+        ],
+        ..Default::default()
+    };
+    let edges = stepped.constant_interval(0.6).unwrap();
+    assert_eq!(edges, (0.5, 0.75));
+    assert_eq!(
+        stepped.constant_interval(0.1).unwrap(),
+        (f64::NEG_INFINITY, 0.35)
+    );
+    assert_eq!(
+        stepped.constant_interval(2.0).unwrap(),
+        (1.0, f64::INFINITY)
+    );
+    let mut ramped = stepped.clone();
+    ramped.signals.push(sig(
+        sim::Command::Thrust,
+        Shape::Ramp {
+            start_s: 0.2,
+            end_s: 0.9,
+            value: 500.0,
+        },
+    ));
+    assert!(ramped.constant_interval(0.6).is_none());
+    for plan in [&stepped, &ramped] {
+        for integ in [
+            Integrator::Rk4 { step_s: 0.05 },
+            Integrator::Adaptive {
+                rtol: 1e-8,
+                atol: 1e-8,
+                max_step_s: 0.05,
+            },
+        ] {
+            let mut n = 0;
+            sim::simulate(&m, &tr.state, plan, integ, 1.5, |t, s, u| {
+                assert_eq!(*u, plan.at(&m, t, s), "t = {t}");
+                n += 1;
+                true
+            })
+            .unwrap();
+            assert!(n > 25);
+        }
+    }
+}

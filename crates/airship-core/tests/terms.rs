@@ -697,11 +697,22 @@ fn cached_and_direct_derivatives_are_bit_identical() {
     }
     let mut bad = base;
     bad.rudder_rad = f64::NAN;
-    assert!(m.derivative_cached(&s, &bad, &mut cache).velocity.x.is_nan());
+    assert!(m
+        .derivative_cached(&s, &bad, &mut cache)
+        .velocity
+        .x
+        .is_nan());
     let mut bad = base;
     bad.vectoring_rad = f64::NAN;
-    assert!(m.derivative_cached(&s, &bad, &mut cache).velocity.x.is_nan());
-    assert_eq!(m.derivative_cached(&s, &base, &mut cache), m.derivative(&s, &base));
+    assert!(m
+        .derivative_cached(&s, &bad, &mut cache)
+        .velocity
+        .x
+        .is_nan());
+    assert_eq!(
+        m.derivative_cached(&s, &base, &mut cache),
+        m.derivative(&s, &base)
+    );
 }
 
 #[test]
@@ -764,7 +775,9 @@ fn batched_fin_flows_match_the_per_fin_flow() {
     // zero-incidence flows; and the packed lanes must equal the scalar reference bit for bit.
     use airship_core::terms::fin_normal::FinBatch;
     let m = common::skyship();
-    let batch = m.fin_batches[0].as_ref().expect("Skyship fins stall at 25 deg: batched");
+    let batch = m.fin_batches[0]
+        .as_ref()
+        .expect("Skyship fins stall at 25 deg: batched");
     assert_eq!(batch.len, 4);
     let cases = [
         ([12.0, 0.4, -0.3], [0.01, -0.02, 0.03]),
@@ -784,7 +797,10 @@ fn batched_fin_flows_match_the_per_fin_flow() {
             let tol = 1e-15 * (1.0 + want.u.abs() + want.v_n.abs());
             assert!((got.u - want.u).abs() <= tol && (got.v_n - want.v_n).abs() <= tol);
             assert!((got.q0 - want.q0).abs() <= 1e-14 * (1.0 + want.q0));
-            assert!((got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON, "{v:?} {w:?} fin {i}");
+            assert!(
+                (got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON,
+                "{v:?} {w:?} fin {i}"
+            );
         }
         #[cfg(target_arch = "x86_64")]
         assert_eq!(batch.lanes_sse2(&a), batch.lanes_scalar(&a));

@@ -222,10 +222,16 @@ impl FinBatch {
             for i in [0, 2] {
                 let u = _mm_add_pd(
                     vx,
-                    _mm_sub_pd(_mm_mul_pd(wy, ld(&self.r_z, i)), _mm_mul_pd(wz, ld(&self.r_y, i))),
+                    _mm_sub_pd(
+                        _mm_mul_pd(wy, ld(&self.r_z, i)),
+                        _mm_mul_pd(wz, ld(&self.r_y, i)),
+                    ),
                 );
                 let vn = _mm_add_pd(
-                    _mm_add_pd(_mm_mul_pd(ld(&self.n_y, i), vy), _mm_mul_pd(ld(&self.n_z, i), vz)),
+                    _mm_add_pd(
+                        _mm_mul_pd(ld(&self.n_y, i), vy),
+                        _mm_mul_pd(ld(&self.n_z, i), vz),
+                    ),
                     _mm_add_pd(
                         _mm_add_pd(
                             _mm_mul_pd(ld(&self.arm_x, i), wx),
@@ -240,9 +246,21 @@ impl FinBatch {
                 // fastmath::atan_small, operation for operation.
                 let z = _mm_mul_pd(t, t);
                 let hp = |acc: __m128d, k: f64| _mm_add_pd(_mm_mul_pd(acc, z), c(k));
-                let p = hp(hp(hp(hp(c(fastmath::P[0]), fastmath::P[1]), fastmath::P[2]), fastmath::P[3]), fastmath::P[4]);
+                let p = hp(
+                    hp(
+                        hp(hp(c(fastmath::P[0]), fastmath::P[1]), fastmath::P[2]),
+                        fastmath::P[3],
+                    ),
+                    fastmath::P[4],
+                );
                 let q = hp(
-                    hp(hp(hp(_mm_add_pd(z, c(fastmath::Q[0])), fastmath::Q[1]), fastmath::Q[2]), fastmath::Q[3]),
+                    hp(
+                        hp(
+                            hp(_mm_add_pd(z, c(fastmath::Q[0])), fastmath::Q[1]),
+                            fastmath::Q[2],
+                        ),
+                        fastmath::Q[3],
+                    ),
                     fastmath::Q[4],
                 );
                 let a = _mm_add_pd(_mm_mul_pd(t, _mm_div_pd(_mm_mul_pd(z, p), q)), t);

@@ -31,7 +31,10 @@ impl Thruster {
     /// thrust line upwards: direction (cos mu, 0, -sin mu)).
     #[inline]
     pub fn eval(&self, thrust_cmd_n: f64, vector_cmd_rad: f64) -> Wrench {
-        self.eval_with(thrust_cmd_n, crate::fastmath::sin_cos(self.vector_angle(vector_cmd_rad)))
+        self.eval_with(
+            thrust_cmd_n,
+            crate::fastmath::sin_cos(self.vector_angle(vector_cmd_rad)),
+        )
     }
 
     /// The vectoring angle this thruster takes for a command (clamped to its range).
