@@ -772,7 +772,7 @@ fn batched_fin_flows_match_the_per_fin_flow() {
     // The derivative path computes the fins' flows four at a time (packed SSE2 on x86-64). They must
     // equal FinAero::flow: u, v_n and q0 to rounding of the regrouped dot product, alpha to a few
     // ulps (the clamp acts on the tangent, not the angle), over forward, reverse, hover, stalled and
-    // zero-incidence flows; and the packed lanes must equal the scalar reference bit for bit.
+    // zero-incidence flows (speed with them); and the packed lanes must equal the scalar reference bit for bit.
     use airship_core::terms::fin_normal::FinBatch;
     let m = common::skyship();
     let batch = m.fin_batches[0]
@@ -797,6 +797,8 @@ fn batched_fin_flows_match_the_per_fin_flow() {
             let tol = 1e-15 * (1.0 + want.u.abs() + want.v_n.abs());
             assert!((got.u - want.u).abs() <= tol && (got.v_n - want.v_n).abs() <= tol);
             assert!((got.q0 - want.q0).abs() <= 1e-14 * (1.0 + want.q0));
+            assert!((got.speed - want.speed).abs() <= 1e-15 * (1.0 + want.speed));
+            assert!((got.speed * got.speed * 0.5 * 1.225 - got.q0).abs() <= 1e-13 * (1.0 + got.q0));
             assert!(
                 (got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON,
                 "{v:?} {w:?} fin {i}"

@@ -103,9 +103,8 @@ impl Flap {
     /// pressure.
     #[inline]
     pub fn force(&self, rho: f64, f: &FinFlow, c: &FlapCoefficients) -> Wrench {
-        let speed = (f.u * f.u + f.v_n * f.v_n).sqrt();
         let mut w = self.lift_unit * (f.q0 * c.lift);
-        w += self.drag_unit * (-0.5 * rho * speed * f.u * c.drag);
+        w += self.drag_unit * (-0.5 * rho * f.speed * f.u * c.drag);
         w
     }
 

@@ -21,6 +21,8 @@ pub struct FinFlow {
     pub v_n: f64,
     /// Dynamic pressure rho (u^2 + v_n^2) / 2 (Pa).
     pub q0: f64,
+    /// sqrt(u^2 + v_n^2) (m/s).
+    pub speed: f64,
     /// Geometric angle of attack after the stall clamp (rad).
     pub alpha: f64,
 }
@@ -89,6 +91,7 @@ impl FinAero {
             u,
             v_n,
             q0: 0.5 * rho * speed2,
+            speed: speed2.sqrt(),
             alpha,
         }
     }
@@ -172,22 +175,23 @@ impl FinBatch {
     #[inline(always)]
     pub fn flows(&self, rho: f64, air: &AirMotion) -> [FinFlow; FinBatch::LANES] {
         #[cfg(target_arch = "x86_64")]
-        let (u, v_n, alpha) = self.lanes_sse2(air);
+        let [u, v_n, alpha, speed] = self.lanes_sse2(air);
         #[cfg(not(target_arch = "x86_64"))]
-        let (u, v_n, alpha) = self.lanes_scalar(air);
+        let [u, v_n, alpha, speed] = self.lanes_scalar(air);
         std::array::from_fn(|i| FinFlow {
             u: u[i],
             v_n: v_n[i],
             q0: 0.5 * rho * (u[i] * u[i] + v_n[i] * v_n[i]),
+            speed: speed[i],
             alpha: alpha[i],
         })
     }
 
-    /// (u, v_n, alpha) per lane, one lane at a time: the reference for the packed version.
+    /// [u, v_n, alpha, speed] per lane, one lane at a time: the reference for the packed version.
     #[inline(always)]
-    pub fn lanes_scalar(&self, air: &AirMotion) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    pub fn lanes_scalar(&self, air: &AirMotion) -> [[f64; 4]; 4] {
         let (v, w) = (&air.v_air, &air.omega);
-        let mut out = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        let mut out = [[0.0; 4]; 4];
         for i in 0..FinBatch::LANES {
             let u = v.x + (w.y * self.r_z[i] - w.z * self.r_y[i]);
             let v_n = (self.n_y[i] * v.y + self.n_z[i] * v.z)
@@ -196,9 +200,10 @@ impl FinBatch {
             // max/min in the order of the packed maxpd/minpd, which return the second operand
             // when the first is NaN (q0 carries the NaN then).
             let t = lane_min(lane_max(t, -self.tan_stall[i]), self.tan_stall[i]);
-            out.0[i] = u;
-            out.1[i] = v_n;
-            out.2[i] = fastmath::atan_small(t);
+            out[0][i] = u;
+            out[1][i] = v_n;
+            out[2][i] = fastmath::atan_small(t);
+            out[3][i] = (u * u + v_n * v_n).sqrt();
         }
         out
     }
@@ -206,10 +211,10 @@ impl FinBatch {
     /// The same with SSE2 (always present on x86-64), two lanes per instruction.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    pub fn lanes_sse2(&self, air: &AirMotion) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    pub fn lanes_sse2(&self, air: &AirMotion) -> [[f64; 4]; 4] {
         use std::arch::x86_64::*;
         let (v, w) = (&air.v_air, &air.omega);
-        let mut out = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        let mut out = [[0.0; 4]; 4];
         // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores are unaligned ones of
         // two f64 within arrays of four.
         unsafe {
@@ -264,9 +269,11 @@ impl FinBatch {
                     fastmath::Q[4],
                 );
                 let a = _mm_add_pd(_mm_mul_pd(t, _mm_div_pd(_mm_mul_pd(z, p), q)), t);
-                _mm_storeu_pd(out.0.as_mut_ptr().add(i), u);
-                _mm_storeu_pd(out.1.as_mut_ptr().add(i), vn);
-                _mm_storeu_pd(out.2.as_mut_ptr().add(i), a);
+                let speed = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(vn, vn)));
+                _mm_storeu_pd(out[0].as_mut_ptr().add(i), u);
+                _mm_storeu_pd(out[1].as_mut_ptr().add(i), vn);
+                _mm_storeu_pd(out[2].as_mut_ptr().add(i), a);
+                _mm_storeu_pd(out[3].as_mut_ptr().add(i), speed);
             }
         }
         out
