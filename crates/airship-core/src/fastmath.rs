@@ -76,20 +76,47 @@ const PIO2_1: f64 = 1.570_796_251_296_997;
 const PIO2_2: f64 = 7.549_789_415_861_596e-8;
 const PIO2_3: f64 = 5.390_302_858_158_119e-15;
 
-/// (sin x, cos x) for |x| up to a few thousand (the reduction keeps full accuracy while
-/// k * PIO2_1 is exact); angles here are control deflections and vectoring, within +-pi.
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
+/// x = k pi/2 + r with |r| <= pi/4: (k, r, r^2).
+#[inline(always)]
+fn reduce_quadrant(x: f64) -> (i64, f64, f64) {
     // Nearest integer by truncation (f64::round is a libm call on baseline x86-64).
     let y = x * std::f64::consts::FRAC_2_PI;
     let ki = (y + 0.5f64.copysign(y)) as i64;
     let k = ki as f64;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
-    let z = r * r;
+    (ki, r, r * r)
+}
+
+#[inline(always)]
+fn sin_poly(r: f64, z: f64) -> f64 {
     let sp = ((((SIN[0] * z + SIN[1]) * z + SIN[2]) * z + SIN[3]) * z + SIN[4]) * z + SIN[5];
+    r + r * z * sp
+}
+
+#[inline(always)]
+fn cos_poly(z: f64) -> f64 {
     let cp = ((((COS[0] * z + COS[1]) * z + COS[2]) * z + COS[3]) * z + COS[4]) * z + COS[5];
-    let s = r + r * z * sp;
-    let c = 1.0 - 0.5 * z + z * z * cp;
+    1.0 - 0.5 * z + z * z * cp
+}
+
+/// sin x, as [`sin_cos`]'s first value but evaluating one polynomial.
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    let (ki, r, z) = reduce_quadrant(x);
+    let v = if ki & 1 == 0 { sin_poly(r, z) } else { cos_poly(z) };
+    if ki & 2 == 0 {
+        v
+    } else {
+        -v
+    }
+}
+
+/// (sin x, cos x) for |x| up to a few thousand (the reduction keeps full accuracy while
+/// k * PIO2_1 is exact); angles here are control deflections and vectoring, within +-pi.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let (ki, r, z) = reduce_quadrant(x);
+    let (s, c) = (sin_poly(r, z), cos_poly(z));
     match ki & 3 {
         0 => (s, c),
         1 => (c, -s),
@@ -140,6 +167,10 @@ mod tests {
             "sin {ws:e} cos {wc:e}"
         );
         assert_eq!(super::sin_cos(0.0), (0.0, 1.0));
+        for i in -40_000..=40_000 {
+            let x = i as f64 * 1e-4 * std::f64::consts::PI;
+            assert_eq!(super::sin(x), super::sin_cos(x).0, "{x}");
+        }
         // Relative accuracy near zero, where an absolute bound says nothing.
         let x = 1e-9;
         assert!((super::sin_cos(x).0 - x.sin()).abs() <= f64::EPSILON * x);

@@ -91,7 +91,7 @@ impl Flap {
     /// Delta C_L and Delta C_D at a deflection (rad).
     #[inline]
     pub fn coefficients(&self, delta: f64) -> FlapCoefficients {
-        let s = crate::fastmath::sin_cos(delta).0;
+        let s = crate::fastmath::sin(delta);
         FlapCoefficients {
             delta_rad: delta,
             lift: self.cl_delta * self.eta_d.at(delta) * delta,
