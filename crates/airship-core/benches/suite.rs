@@ -52,6 +52,12 @@ fn benches(c: &mut Criterion) {
     c.bench_function("state_derivative", |b| {
         b.iter(|| m.derivative(black_box(&s), black_box(&u)))
     });
+    // What the integrators pay per evaluation: the input-only parts (flap coefficients, thrust)
+    // kept from the previous evaluation at the same inputs.
+    let mut cache = airship_core::ControlCache::new(&m);
+    c.bench_function("state_derivative_cached_inputs", |b| {
+        b.iter(|| m.derivative_cached(black_box(&s), black_box(&u), &mut cache))
+    });
 
     let (s0, plan) = doublet(&m);
     c.bench_function("flight_100s_rk4_100hz_no_samples", |b| {
@@ -61,6 +67,19 @@ fn benches(c: &mut Criterion) {
             black_box(last)
         })
     });
+
+    // The stepping of the JSBSim comparison (bench/compare_jsbsim.sh), without the process.
+    // Flat sampling: each run is ~40 ms, too long for criterion's growing iteration counts.
+    let mut long = c.benchmark_group("long");
+    long.sampling_mode(criterion::SamplingMode::Flat).sample_size(10);
+    long.bench_function("flight_600s_rk4_120hz_no_samples", |b| {
+        b.iter(|| {
+            let (last, _) =
+                sim::fly(&m, &s0, &plan, Integrator::Rk4 { step_s: 1.0 / 120.0 }, 600.0).unwrap();
+            black_box(last)
+        })
+    });
+    long.finish();
 
     c.bench_function("trim_12_86", |b| {
         b.iter(|| trim::trim(&m, &TrimRequest::level(&m, black_box(12.86))).unwrap())

@@ -1,15 +1,18 @@
 //! Equations of motion, Eq. (1) with M replaced by M + M_A (Sec. IV.A):
 //! (M + M_A) [vdot; wdot] = sum of the terms below, evaluated in this fixed order:
-//! gravity, buoyancy, rigid-body inertial, added-mass coupling (Munk), steady-wind added-mass
-//! correction, hull viscous crossflow, then for each fin in file order its normal force, its
-//! induced force on the hull, its axial drag and its flap, then hull axial drag, each thruster,
-//! and the external (trim aid) force. (`Terms::named` lists the same terms grouped by kind.)
+//! rigid-body inertial, added-mass coupling (Munk), steady-wind added-mass correction, hull
+//! viscous crossflow, hull axial drag, thrust (all thrusters), the external (trim aid) force; then,
+//! four fins at a time in file order, their flows, each fin's axial drag and flap, each fin's
+//! normal force and induced force on the hull; then gravity and buoyancy. The order puts what
+//! needs the least of the state first: the fins' incidences take longest, the renormalised attitude
+//! arrives last. (`Terms::named` lists the same terms grouped by kind.)
 //!
 //! A sink that only sums (the integrators') gets the same terms with two pairs merged where they
 //! share a factor: without wind, the rigid-body inertial terms and the added-mass coupling are one
 //! Kirchhoff expression in M + M_A, and each fin's normal force and its induced hull force are one
 //! precomputed wrench times the fin's lift scale. `summed_and_itemised_evaluations_agree` holds the
-//! two to rounding.
+//! two to rounding. Parts that depend only on the inputs (flap coefficients, the thrust wrench)
+//! can be kept between evaluations in a caller-owned [`ControlCache`].
 //!
 //! The state is owned by the caller. Attitude is a unit quaternion (body to NED), so no manoeuvre
 //! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
