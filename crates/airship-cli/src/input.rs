@@ -164,7 +164,7 @@ pub fn locate(text: &str, path: &str) -> Option<usize> {
                 depth += 1;
             }
         }
-        if best.map_or(true, |(d, _)| depth > d) {
+        if best.is_none_or(|(d, _)| depth > d) {
             best = Some((depth, i + 1));
         }
     }

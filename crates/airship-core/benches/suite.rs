@@ -71,11 +71,20 @@ fn benches(c: &mut Criterion) {
     // The stepping of the JSBSim comparison (bench/compare_jsbsim.sh), without the process.
     // Flat sampling: each run is ~40 ms, too long for criterion's growing iteration counts.
     let mut long = c.benchmark_group("long");
-    long.sampling_mode(criterion::SamplingMode::Flat).sample_size(10);
+    long.sampling_mode(criterion::SamplingMode::Flat)
+        .sample_size(10);
     long.bench_function("flight_600s_rk4_120hz_no_samples", |b| {
         b.iter(|| {
-            let (last, _) =
-                sim::fly(&m, &s0, &plan, Integrator::Rk4 { step_s: 1.0 / 120.0 }, 600.0).unwrap();
+            let (last, _) = sim::fly(
+                &m,
+                &s0,
+                &plan,
+                Integrator::Rk4 {
+                    step_s: 1.0 / 120.0,
+                },
+                600.0,
+            )
+            .unwrap();
             black_box(last)
         })
     });

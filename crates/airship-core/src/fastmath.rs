@@ -103,7 +103,11 @@ fn cos_poly(z: f64) -> f64 {
 #[inline]
 pub fn sin(x: f64) -> f64 {
     let (ki, r, z) = reduce_quadrant(x);
-    let v = if ki & 1 == 0 { sin_poly(r, z) } else { cos_poly(z) };
+    let v = if ki & 1 == 0 {
+        sin_poly(r, z)
+    } else {
+        cos_poly(z)
+    };
     if ki & 2 == 0 {
         v
     } else {

@@ -181,10 +181,13 @@ pub fn linearize(m: &Model, trim: &TrimResult, relative_step: f64) -> LinearMode
     }
 }
 
+/// An eigenvalue with an orthonormal basis of its eigenspace.
+pub type EigenBasis = (Complex<f64>, Vec<DVector<Complex<f64>>>);
+
 /// Eigenvalues of a real square matrix, each with an orthonormal basis of its eigenspace: one
 /// vector for a simple eigenvalue, k vectors for k (numerically) repeated eigenvalues (the k
 /// smallest right singular vectors of A - lambda I), so callers can pick a vector inside it.
-pub fn eigen_bases(a: &DMatrix<f64>) -> Vec<(Complex<f64>, Vec<DVector<Complex<f64>>>)> {
+pub fn eigen_bases(a: &DMatrix<f64>) -> Vec<EigenBasis> {
     let n = a.nrows();
     let vals = a.clone().complex_eigenvalues();
     let ac = a.map(|v| Complex::new(v, 0.0));

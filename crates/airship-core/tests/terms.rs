@@ -773,7 +773,6 @@ fn batched_fin_flows_match_the_per_fin_flow() {
     // equal FinAero::flow: u, v_n and q0 to rounding of the regrouped dot product, alpha to a few
     // ulps (the clamp acts on the tangent, not the angle), over forward, reverse, hover, stalled and
     // zero-incidence flows (speed with them); and the packed lanes must equal the scalar reference bit for bit.
-    use airship_core::terms::fin_normal::FinBatch;
     let m = common::skyship();
     let batch = m.fin_batches[0]
         .as_ref()

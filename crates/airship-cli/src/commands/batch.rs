@@ -88,9 +88,12 @@ pub fn set_path(v: &mut toml::Value, path: &str, x: f64) -> Result<(), String> {
     }
 }
 
+/// One run of a variations table: its name and (dotted field path, value) pairs.
+pub type Variation = (String, Vec<(String, f64)>);
+
 /// Read a variations table: a header of `run` (optional) and dotted vehicle-field paths, then
 /// one numeric row per run. Errors name the file, line and column.
-pub fn load_variations(path: &str) -> Result<Vec<(String, Vec<(String, f64)>)>, String> {
+pub fn load_variations(path: &str) -> Result<Vec<Variation>, String> {
     let csv = input::Csv::read(path, "variations CSV")?;
     let run_col = csv.names.iter().position(|n| n == "run");
     (0..csv.rows.len())

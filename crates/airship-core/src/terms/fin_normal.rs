@@ -192,6 +192,7 @@ impl FinBatch {
     pub fn lanes_scalar(&self, air: &AirMotion) -> [[f64; 4]; 4] {
         let (v, w) = (&air.v_air, &air.omega);
         let mut out = [[0.0; 4]; 4];
+        #[allow(clippy::needless_range_loop)] // one index across eight parallel arrays
         for i in 0..FinBatch::LANES {
             let u = v.x + (w.y * self.r_z[i] - w.z * self.r_y[i]);
             let v_n = (self.n_y[i] * v.y + self.n_z[i] * v.z)
