@@ -275,27 +275,24 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// The inputs at (t, s), by reference into the evaluator (no copy on the hot path).
     #[inline]
-    fn inputs(&mut self, t: f64, s: &State) -> Inputs {
-        if self.plan.depends_on_state() {
-            return self.plan.at(self.m, t, s);
+    fn inputs(&mut self, t: f64, s: &State) -> &Inputs {
+        let valid = matches!(self.last_inputs, Some((a, b, _)) if t == a || (a <= t && t < b));
+        if !valid || self.plan.depends_on_state() {
+            let u = self.plan.at(self.m, t, s);
+            let (a, b) = self.plan.constant_interval(t).unwrap_or((t, t));
+            self.last_inputs = Some((a, b, u));
         }
-        match self.last_inputs {
-            Some((a, b, u)) if t == a || (a <= t && t < b) => u,
-            _ => {
-                let u = self.plan.at(self.m, t, s);
-                let (a, b) = self.plan.constant_interval(t).unwrap_or((t, t));
-                self.last_inputs = Some((a, b, u));
-                u
-            }
-        }
+        &self.last_inputs.as_ref().expect("just set").2
     }
 
     #[inline]
     fn deriv(&mut self, t: f64, x: &StateVector) -> StateVector {
         let s = from_vector(x);
-        let u = self.inputs(t, &s);
-        let d = self.m.derivative_cached(&s, &u, &mut self.cache);
+        self.inputs(t, &s);
+        let u = &self.last_inputs.as_ref().expect("set by inputs()").2;
+        let d = self.m.derivative_cached(&s, u, &mut self.cache);
         let mut out = StateVector::zeros();
         out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
         out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
@@ -382,7 +379,7 @@ pub fn simulate(
 ) -> Result<SimStats, SimError> {
     run(m, initial, plan, integrator, duration_s, |t, x, ev| {
         let s = from_vector(x);
-        let u = ev.inputs(t, &s);
+        let u = *ev.inputs(t, &s);
         observe(t, &s, &u)
     })
 }
