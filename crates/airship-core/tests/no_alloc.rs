@@ -42,9 +42,11 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 #[test]
 fn derivative_path_allocates_nothing() {
     // The counter itself sees allocations (or every check below would pass vacuously).
-    assert!(allocations_in(|| {
-        std::hint::black_box(vec![1u8; 10]);
-    }) >= 1);
+    assert!(
+        allocations_in(|| {
+            std::hint::black_box(vec![1u8; 10]);
+        }) >= 1
+    );
     let m = common::skyship();
     let s = State {
         velocity_m_s: Vector3::new(12.8, 0.6, 0.9),
@@ -100,7 +102,10 @@ fn derivative_path_allocates_nothing() {
         },
     ] {
         let (short, long) = (fly(1.0, integ), fly(20.0, integ));
-        assert_eq!(short, long, "{integ:?}: allocations grow with the flight's length");
+        assert_eq!(
+            short, long,
+            "{integ:?}: allocations grow with the flight's length"
+        );
         assert!(long <= 2, "{integ:?}: {long} allocations");
     }
 }
