@@ -213,9 +213,7 @@ impl InputPlan {
         }
         u
     }
-}
 
-impl InputPlan {
     /// Whether the inputs depend on the state as well as on time (a speed hold does).
     pub fn depends_on_state(&self) -> bool {
         self.speed_hold.is_some()
