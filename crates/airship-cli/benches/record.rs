@@ -1,29 +1,18 @@
 //! 100 s of Skyship-500 flight, RK4 at 100 Hz, writing the full CSV time history (every step, every
-//! column) to a file, as `airship simulate` does.
-use airship_cli::commands::flight::record_csv;
-use airship_core::sim::{self, InputPlan, Integrator, Shape, Signal};
-use airship_core::trim::{self, TrimRequest};
-use airship_core::{Model, VehicleSpec};
+//! column) to a file, as `airship simulate` does with its built-in scenario.
+use airship_cli::commands::flight::{load_model, record_csv, trim_level};
+use airship_cli::scenario;
+use airship_core::sim::Integrator;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
 
 fn benches(c: &mut Criterion) {
-    let spec: VehicleSpec =
-        toml::from_str(include_str!("../../../vehicles/skyship500.toml")).unwrap();
-    let m = Model::new(&spec).unwrap();
-    let tr = trim::trim(&m, &TrimRequest::level(&m, 12.861)).unwrap();
-    let plan = InputPlan {
-        base: tr.inputs,
-        signals: vec![Signal {
-            command: sim::Command::Elevator,
-            shape: Shape::Doublet {
-                start_s: 5.0,
-                half_period_s: 4.0,
-                amplitude: 0.087,
-            },
-        }],
-        ..Default::default()
-    };
+    // The built-in scenario (elevator doublet on the 25 kt trim), as `airship simulate` flies it.
+    let mut sc = scenario::load(None, Some(100.0)).unwrap();
+    let m = load_model(&sc).unwrap();
+    let tr = trim_level(&m, sc.spec.trim.speed_m_s, 0.0, &[]).unwrap();
+    sc.plan.base = tr.inputs;
+    let plan = sc.plan;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("time_history.csv");
     c.bench_function("flight_100s_rk4_100hz_full_csv", |b| {

@@ -314,7 +314,8 @@ pub fn turn_cmd(
     Ok(())
 }
 
-fn load_model(sc: &Scenario) -> Result<Model, InputError> {
+/// The scenario's vehicle as a model, with the scenario's wind override applied.
+pub fn load_model(sc: &Scenario) -> Result<Model, InputError> {
     let mut spec: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
     if let Some(w) = sc.spec.wind_ned_m_s {
         spec.environment.wind_ned_m_s = w;
