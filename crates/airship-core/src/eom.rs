@@ -18,7 +18,7 @@
 //! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
 
 use crate::model::Model;
-use crate::terms::control_surface::{FlapCoefficients, SurfaceCommands};
+use crate::terms::control_surface::{Flap, FlapCoefficients, SurfaceCommands};
 use crate::terms::fin_normal::{FinBatch, FinFlow};
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
@@ -299,7 +299,7 @@ impl Model {
         &self,
         s: &State,
         u: &Inputs,
-        mut flap_coefficients: impl FnMut(&crate::terms::control_surface::Flap) -> FlapCoefficients,
+        mut flap_coefficients: impl FnMut(&Flap) -> FlapCoefficients,
         thrust: Wrench,
         sink: &mut S,
     ) {
