@@ -93,12 +93,17 @@ pub fn crossflow_eta(fineness: f64) -> f64 {
     interp_clamped(x, y, fineness)
 }
 
-/// 3-D efficiency of a thin plate's added mass vs its aspect ratio long/short side (used for the
-/// paper's eta_f, Fig. 5). Patton/Brennen table as in DNV-RP-H103 Table A-2 (data/plate_added_mass_3d.csv).
-/// Below 1 the ratio is inverted (a plate has no preferred side); above 10 it rises linearly in
-/// 1/AR to the strip-theory limit 1 at AR -> infinity.
-pub fn plate_added_mass_efficiency(aspect: f64) -> f64 {
-    let a = if aspect < 1.0 { 1.0 / aspect } else { aspect };
+/// Thin-plate added-mass coefficient C_A against the side ratio long/short (>= 1) of a rectangular
+/// plate moving normal to its plane: added mass = rho C_A (pi/4) a^2 b with a the SHORT side and b
+/// the long side. Patton/Brennen table as in DNV-RP-H103 Table A-2 (data/plate_added_mass_3d.csv).
+/// A ratio below 1 is inverted (a plate has no preferred side); above the table's 10 it rises
+/// linearly in 1/ratio to the strip-theory limit 1 at infinity.
+pub fn plate_added_mass_coefficient(side_ratio: f64) -> f64 {
+    let a = if side_ratio < 1.0 {
+        1.0 / side_ratio
+    } else {
+        side_ratio
+    };
     static T: Table = Table::new();
     let (x, y) = table(&T, include_str!("../data/plate_added_mass_3d.csv"));
     let last = x.len() - 1;
@@ -107,6 +112,23 @@ pub fn plate_added_mass_efficiency(aspect: f64) -> f64 {
         return 1.0 - t * (1.0 - y[last]);
     }
     interp_clamped(x, y, a)
+}
+
+/// The fins' added-mass efficiency eta_f of Eq. (10) for a fin pair of tip-to-tip span B and chord c.
+///
+/// Eq. (10) integrates 2-D sections along x, each a plate as wide as B, so strip theory gives
+/// rho (pi/4) B^2 c. The thin plate's 3-D value is rho C_A (pi/4) a^2 b on its short side a, so the
+/// factor that makes the strip integral exact for a rectangular plate is
+/// C_A(B/c) c/B when the span is the long side (B > c) and C_A(c/B) when it is the short one.
+/// C_A alone is not eta_f when B > c: it would over-predict by B/c (0.86 instead of 0.23 on a fin
+/// pair of B/c = 3.7).
+pub fn fin_added_mass_efficiency(tip_to_tip_span_m: f64, chord_m: f64) -> f64 {
+    let (b, c) = (tip_to_tip_span_m, chord_m);
+    if b > c {
+        plate_added_mass_coefficient(b / c) * c / b
+    } else {
+        plate_added_mass_coefficient(c / b)
+    }
 }
 
 /// Body-fin roll factor k44 vs R/b for a cruciform section (the paper's Fig. 4, Eq. 9).

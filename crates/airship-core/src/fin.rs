@@ -200,11 +200,11 @@ impl FinGeometry {
             .sum()
     }
 
-    /// Aspect ratio of the plate formed by the fin pair through the hull (tip-to-tip span over the
-    /// mean chord), used for the added-mass efficiency eta_f (Eq. 10).
-    pub fn added_mass_plate_aspect(&self) -> f64 {
+    /// The plate formed by the fin pair through the hull, (tip-to-tip span B, mean chord c) in m,
+    /// on which the added-mass efficiency eta_f of Eq. (10) is based.
+    pub fn added_mass_plate(&self) -> (f64, f64) {
         let mean_chord = self.area_m2 / (self.s_tip_m - self.s_root_m);
-        2.0 * self.s_tip_m / mean_chord
+        (2.0 * self.s_tip_m, mean_chord)
     }
 }
 

@@ -192,15 +192,60 @@ fn added_mass_matrices_are_symmetric_positive_definite() {
     assert!(s.symmetric_eigen().eigenvalues.min() > 0.0);
 }
 
+/// A rectangular fin pair (upper and lower, unswept, chord c, tip-to-tip span B) on a hull so slim
+/// (0.2 mm radius at the fins) that the pair is a free thin plate.
+fn plate_pair(chord: f64, b_tip_to_tip: f64) -> Model {
+    let mut s = common::ellipsoid_spec();
+    s.hull.length_m = 100.0;
+    s.hull.max_diameter_m = 4e-4;
+    s.mass.total_kg = 1.0;
+    s.mass.cg_m = [0.0, 0.0, 0.0];
+    s.mass.inertia_kg_m2.ixx = 1.0;
+    s.mass.inertia_kg_m2.iyy = 1.0;
+    s.mass.inertia_kg_m2.izz = 1.0;
+    s.mass.inertia_kg_m2.ixz = 0.0;
+    s.thrusters.clear();
+    s.fins = [0.0, 180.0]
+        .iter()
+        .map(|&r| rect_fin("f", r, 50.0 - 0.5 * chord, chord, 0.5 * b_tip_to_tip))
+        .collect();
+    s.aerodynamics.fin_added_mass_efficiency = None;
+    Model::new(&s).unwrap()
+}
+
 #[test]
-fn fin_added_mass_uses_the_plate_efficiency() {
-    // eta_f from the plate table at the fin pair's aspect ratio (tip-to-tip span / chord).
-    let with = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
-    let unit = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], Some(1.0));
-    let g = &with.fins[0].aero.geom;
-    let eta = factors::plate_added_mass_efficiency(2.0 * g.s_tip_m / 3.0);
-    let ratio = with.added_mass_fins[(1, 1)] / unit.added_mass_fins[(1, 1)];
-    assert!((ratio - eta).abs() < 1e-12 && eta < 1.0 && eta > 0.5);
+fn fin_pair_on_a_vanishing_hull_has_the_thin_plate_added_mass() {
+    // Regression for the eta_f basis error (C_A used as eta_f at every aspect ratio). A thin
+    // rectangular plate of sides a <= b moving normal to itself carries rho C_A (pi/4) a^2 b, with
+    // C_A published against b/a (Patton/Brennen, DNV-RP-H103 Table A-2: b/a = 1 -> 0.579,
+    // 2 -> 0.757, 4 -> 0.872, 8 -> 0.934). The fin pair's m22 (its normal is y) must reproduce it at
+    // spans B/c = 0.5, 1, 4, 8. Tolerance 1 %: the hull radius (2e-4 m) and the tip-to-tip span
+    // measured through the hull axis differ from a free plate by O(R/B) < 1e-3; the quadrature of
+    // a rectangle is exact.
+    let rho = 1.225;
+    for (b_over_c, c_a) in [(0.5, 0.757), (1.0, 0.579), (4.0, 0.872), (8.0, 0.934)] {
+        let chord = 4.0;
+        let span = b_over_c * chord;
+        let m = plate_pair(chord, span);
+        let (short, long) = if span < chord { (span, chord) } else { (chord, span) };
+        let expected = rho * c_a * PI / 4.0 * short * short * long;
+        let got = m.added_mass_fins[(1, 1)];
+        assert!(
+            (got - expected).abs() / expected < 0.01,
+            "B/c = {b_over_c}: m22 = {got}, thin plate {expected}"
+        );
+    }
+}
+
+#[test]
+fn fin_added_mass_efficiency_follows_the_strip_basis() {
+    // The factor itself: C_A(B/c) c/B for B > c, C_A(c/B) for B <= c (table values above), and the
+    // strip-theory limits: -> 1 for a slender (B << c) pair, -> c/B for a long span.
+    assert!((factors::fin_added_mass_efficiency(16.0, 4.0) - 0.872 / 4.0).abs() < 1e-12);
+    assert!((factors::fin_added_mass_efficiency(2.0, 4.0) - 0.757).abs() < 1e-12);
+    assert!((factors::fin_added_mass_efficiency(1.0, 1000.0) - 1.0).abs() < 1e-3);
+    let long = factors::fin_added_mass_efficiency(1000.0, 1.0);
+    assert!((long - 1e-3).abs() < 1e-5, "{long}");
 }
 
 // ---------------------------------------------------------------- Munk moment, Eq. (6)

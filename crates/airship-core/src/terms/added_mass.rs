@@ -51,8 +51,10 @@ pub fn fin_matrix(
 ) -> Matrix6<f64> {
     let mut m = Matrix6::zeros();
     for fin in fins {
-        let eta = eta_override
-            .unwrap_or_else(|| factors::plate_added_mass_efficiency(fin.added_mass_plate_aspect()));
+        let eta = eta_override.unwrap_or_else(|| {
+            let (b, c) = fin.added_mass_plate();
+            factors::fin_added_mass_efficiency(b, c)
+        });
         let n = fin.normal;
         for (station, w) in quad::points(fin.station_start_m, fin.station_end_m, 200) {
             let Some(b) = fin.local_semispan(station) else {
