@@ -197,6 +197,20 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Check the model against every closed form and published claim we can test (Lamb's factors,
+    /// thin-plate fins, flap theory, pendulum, vacuum, wind; the paper's Table 1, Eq. 31, the
+    /// Sec. VI.C mode statements, Figs. 14-16): prints id, claim, source, expected, ours,
+    /// tolerance and verdict (pass, fail, known-miss) for each check. Exit code 1 if any check
+    /// fails (known misses do not count). With --out, writes DIR/validation.html: one
+    /// self-contained page (inline SVG plots, no network) with the table, plots and sources.
+    Validate {
+        /// Print {"checks": [...], "passed": N, "failed": N, ...} as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Directory for validation.html.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn parse_aids(names: &[String]) -> Result<Vec<TrimVar>, InputError> {
@@ -362,6 +376,14 @@ fn run(cli: Cli) -> Result<(), InputError> {
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::flight::turn_cmd(&m, speed, &rudder.0, &out, json)
+        }
+        Command::Validate { json, out } => {
+            let code = commands::validate::validate_cmd(out.as_deref(), json)?;
+            if code != 0 {
+                let _ = std::io::Write::flush(&mut std::io::stdout());
+                std::process::exit(code);
+            }
+            Ok(())
         }
     }
 }

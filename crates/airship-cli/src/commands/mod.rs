@@ -2,3 +2,4 @@ pub mod batch;
 pub mod flight;
 pub mod linear;
 pub mod model;
+pub mod validate;
