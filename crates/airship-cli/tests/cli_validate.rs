@@ -113,7 +113,15 @@ fn table_and_html_report_are_written_atomically_and_self_contained() {
     let dir = tempfile::tempdir().unwrap();
     let (code, out, err) = airship_in(dir.path(), &["validate", "--out", "rep"]);
     assert!(code == 0 || code == 1, "{err}");
-    for head in ["id", "claim", "source", "expected", "ours", "tolerance", "verdict"] {
+    for head in [
+        "id",
+        "claim",
+        "source",
+        "expected",
+        "ours",
+        "tolerance",
+        "verdict",
+    ] {
         assert!(out.lines().next().unwrap().contains(head), "{out}");
     }
     assert!(out.contains("passed,") && out.contains("failed"), "{out}");
@@ -126,7 +134,10 @@ fn table_and_html_report_are_written_atomically_and_self_contained() {
     assert_eq!(names, vec!["validation.html".to_string()]);
     let html = std::fs::read_to_string(rep.join("validation.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
-    assert!(html.matches("<svg").count() >= 4, "the plots are inline SVG");
+    assert!(
+        html.matches("<svg").count() >= 4,
+        "the plots are inline SVG"
+    );
     // No network: no external references except the SVG namespace identifier.
     let stripped = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
     assert!(
@@ -159,8 +170,8 @@ fn readme_lists_every_check() {
         .iter()
         .map(|c| c["id"].as_str().unwrap().to_string())
         .collect();
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md"))
-        .unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     let section = readme
         .split("\n## Validation\n")
         .nth(1)

@@ -125,7 +125,7 @@ pub fn verdict(c: &Check, known: &[(&str, &str)]) -> Verdict {
 
 /// Exit code of `airship validate`: 1 if any check fails (known misses do not count), else 0.
 pub fn exit_code(verdicts: &[Verdict]) -> i32 {
-    if verdicts.iter().any(|v| *v == Verdict::Fail) {
+    if verdicts.contains(&Verdict::Fail) {
         1
     } else {
         0
@@ -200,7 +200,10 @@ fn sig(v: f64) -> String {
 }
 
 fn plain(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn fmt_list(v: &[f64]) -> String {
@@ -305,7 +308,11 @@ fn thin_plate_checks(ell: &VehicleSpec, template: Option<&FinSpec>, out: &mut Ve
         ("fin-thin-plate-ar8", 8.0),
     ] {
         let span = ratio * chord; // tip-to-tip
-        let (a, b) = if span > chord { (chord, span) } else { (span, chord) };
+        let (a, b) = if span > chord {
+            (chord, span)
+        } else {
+            (span, chord)
+        };
         let ca = table
             .iter()
             .find(|(r, _)| (*r - b / a).abs() < 1e-12)
@@ -465,7 +472,10 @@ fn pendulum_check(sky: &VehicleSpec, axis: &'static str, out: &mut Vec<Check>) {
             let measured = (crossings[7] - crossings[1]) / 3.0;
             out.push(c.values(&[period], &[measured], 0.0, 5e-3));
         }
-        Ok(_) => out.push(c.error(&sig(period), format!("only {} zero crossings in 4.2 periods", crossings.len()))),
+        Ok(_) => out.push(c.error(
+            &sig(period),
+            format!("only {} zero crossings in 4.2 periods", crossings.len()),
+        )),
         Err(e) => out.push(c.error(&sig(period), e)),
     }
 }
@@ -504,7 +514,13 @@ fn vacuum_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
         position_ned_m: Vector3::new(1.0, 2.0, -3.0),
     };
     let (e0, p0, l0) = em(&s0);
-    match sim::fly(&m, &s0, &InputPlan::default(), Integrator::Rk4 { step_s: 0.005 }, 60.0) {
+    match sim::fly(
+        &m,
+        &s0,
+        &InputPlan::default(),
+        Integrator::Rk4 { step_s: 0.005 },
+        60.0,
+    ) {
         Ok((last, _)) => {
             let (e, p, l) = em(&last);
             let d = [
@@ -512,13 +528,11 @@ fn vacuum_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
                 (p - p0).norm() / p0.norm(),
                 (l - l0).norm() / l0.norm(),
             ];
-            out.push(
-                c.outcome(
-                    "relative drift of energy, momentum, angular momentum: 0, 0, 0",
-                    fmt_list(&d),
-                    d.iter().all(|x| *x <= 1e-8),
-                ),
-            );
+            out.push(c.outcome(
+                "relative drift of energy, momentum, angular momentum: 0, 0, 0",
+                fmt_list(&d),
+                d.iter().all(|x| *x <= 1e-8),
+            ));
         }
         Err(e) => out.push(c.error("0, 0, 0", e)),
     }
@@ -564,7 +578,10 @@ fn galilean_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
         ..s0
     };
     let rk = Integrator::Rk4 { step_s: 0.01 };
-    match (sim::fly(&still, &s0, &plan, rk, 40.0), sim::fly(&windy, &s0w, &plan, rk, 40.0)) {
+    match (
+        sim::fly(&still, &s0, &plan, rk, 40.0),
+        sim::fly(&windy, &s0w, &plan, rk, 40.0),
+    ) {
         (Ok((a, _)), Ok((b, _))) => {
             let air_b = b.velocity_m_s - b.attitude.inverse_transform_vector(&w_ned);
             let dv = (air_b - a.velocity_m_s).norm();
@@ -629,13 +646,11 @@ fn reverse_flow_check(ell: &VehicleSpec, out: &mut Vec<Check>) {
             sig(-r.moment.y)
         ));
     }
-    out.push(
-        c.outcome(
-            "largest relative asymmetry 0",
-            format!("{} ({})", sig(worst), detail.join("; ")),
-            worst <= 1e-6,
-        ),
-    );
+    out.push(c.outcome(
+        "largest relative asymmetry 0",
+        format!("{} ({})", sig(worst), detail.join("; ")),
+        worst <= 1e-6,
+    ));
 }
 
 fn bare_hull_aero_check(sky: &VehicleSpec, m: &Model, out: &mut Vec<Check>) {
@@ -673,11 +688,27 @@ fn table1_checks(lotte: &VehicleSpec, out: &mut Vec<Check>) -> Option<[[f64; 3];
     let (with, bare) = match (with, bare) {
         (Ok(w), Ok(b)) => (w, b),
         (Err(e), _) => {
-            out.push(Check::new("table1-lotte", "Lotte added masses", "paper Table 1", Basis::Reproduced).error("-", e));
+            out.push(
+                Check::new(
+                    "table1-lotte",
+                    "Lotte added masses",
+                    "paper Table 1",
+                    Basis::Reproduced,
+                )
+                .error("-", e),
+            );
             return None;
         }
         (_, Err(e)) => {
-            out.push(Check::new("table1-lotte", "Lotte added masses", "paper Table 1", Basis::Reproduced).error("-", e));
+            out.push(
+                Check::new(
+                    "table1-lotte",
+                    "Lotte added masses",
+                    "paper Table 1",
+                    Basis::Reproduced,
+                )
+                .error("-", e),
+            );
             return None;
         }
     };
@@ -787,7 +818,9 @@ fn shares(md: &Mode) -> [f64; 4] {
 }
 
 fn at_speed<'a>(ser: &[(f64, &'a Mode)], v: f64) -> Option<&'a Mode> {
-    ser.iter().find(|(s, _)| (s - v).abs() < 1e-9).map(|(_, m)| *m)
+    ser.iter()
+        .find(|(s, _)| (s - v).abs() < 1e-9)
+        .map(|(_, m)| *m)
 }
 
 /// The first speed step where `value` moves against `increasing` by more than a relative 1e-4 of
@@ -796,7 +829,11 @@ fn first_violation(pts: &[(f64, f64)], increasing: bool) -> Option<(f64, f64, f6
     pts.windows(2).find_map(|w| {
         let (a, b) = (w[0], w[1]);
         let tol = 1e-4 * a.1.abs().max(b.1.abs()) + 1e-12;
-        let bad = if increasing { b.1 < a.1 - tol } else { b.1 > a.1 + tol };
+        let bad = if increasing {
+            b.1 < a.1 - tol
+        } else {
+            b.1 > a.1 + tol
+        };
         bad.then_some((a.0, a.1, b.0, b.1))
     })
 }
@@ -832,7 +869,13 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
                 let ev = a.complex_eigenvalues();
                 let complex = ev.iter().filter(|l| l.im.abs() > 1e-6).count();
                 if complex != 2 {
-                    bad.push(format!("{} m/s {}: {} complex, {} real", s.speed_m_s, block.name(), complex, 4 - complex));
+                    bad.push(format!(
+                        "{} m/s {}: {} complex, {} real",
+                        s.speed_m_s,
+                        block.name(),
+                        complex,
+                        4 - complex
+                    ));
                 }
             }
         }
@@ -876,9 +919,16 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     let real_negative = |block: Block, name: &str| -> Vec<String> {
         pos.iter()
             .filter_map(|s| {
-                let md = s.modes.iter().find(|m| m.block == block && m.name == name)?;
-                (!(is_real(md) && md.eigenvalue.re < 0.0))
-                    .then(|| format!("{} m/s: {:.4}{:+.4}j", s.speed_m_s, md.eigenvalue.re, md.eigenvalue.im))
+                let md = s
+                    .modes
+                    .iter()
+                    .find(|m| m.block == block && m.name == name)?;
+                (!(is_real(md) && md.eigenvalue.re < 0.0)).then(|| {
+                    format!(
+                        "{} m/s: {:.4}{:+.4}j",
+                        s.speed_m_s, md.eigenvalue.re, md.eigenvalue.im
+                    )
+                })
             })
             .collect()
     };
@@ -926,7 +976,12 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     let top = r.last().map(|s| s.speed_m_s).unwrap_or(30.0);
     let describe = |md: &Mode, states: &[&str; 4]| {
         let s = shares(md);
-        states.iter().zip(s).map(|(n, v)| format!("{n} {v:.2}")).collect::<Vec<_>>().join(", ")
+        states
+            .iter()
+            .zip(s)
+            .map(|(n, v)| format!("{n} {v:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     // Heave-pitch: w dominant near zero speed; some theta, q, u by about 12 m/s.
     {
@@ -941,10 +996,16 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
         match (at_speed(&ser, low), at_speed(&ser, 12.0)) {
             (Some(a), Some(b)) => {
                 let ok = dominant(a, &long_states) == "w"
-                    && ["theta", "q", "u"].iter().all(|k| comp(b, &long_states, k) >= SOME);
+                    && ["theta", "q", "u"]
+                        .iter()
+                        .all(|k| comp(b, &long_states, k) >= SOME);
                 out.push(c.outcome(
                     "w largest at low speed; theta, q, u >= 0.05 at 12 m/s",
-                    format!("{low} m/s: {}; 12 m/s: {}", describe(a, &long_states), describe(b, &long_states)),
+                    format!(
+                        "{low} m/s: {}; 12 m/s: {}",
+                        describe(a, &long_states),
+                        describe(b, &long_states)
+                    ),
                     ok,
                 ));
             }
@@ -968,7 +1029,11 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
                     && comp(b, &long_states, "w") >= SOME;
                 out.push(c.outcome(
                     "q largest with u >= 0.05 at low speed; w >= 0.05 at 14 m/s",
-                    format!("{low} m/s: {}; 14 m/s: {}", describe(a, &long_states), describe(b, &long_states)),
+                    format!(
+                        "{low} m/s: {}; 14 m/s: {}",
+                        describe(a, &long_states),
+                        describe(b, &long_states)
+                    ),
                     ok,
                 ));
             }
@@ -977,7 +1042,11 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     }
     // Pitch-incidence damping: falls from 14 to 30 m/s; peaks about 14 m/s; the fall is slight.
     {
-        let pts: Vec<(f64, f64)> = pi_ser.iter().filter(|(v, m)| *v > 0.0 && !is_real(m)).map(|(v, m)| (*v, m.damping_ratio)).collect();
+        let pts: Vec<(f64, f64)> = pi_ser
+            .iter()
+            .filter(|(v, m)| *v > 0.0 && !is_real(m))
+            .map(|(v, m)| (*v, m.damping_ratio))
+            .collect();
         let tail: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 14.0 - 1e-9).collect();
         let viol = first_violation(&tail, false);
         let z14 = tail.first().map(|p| p.1);
@@ -1001,9 +1070,17 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
             ),
         );
         let peak = pts.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
-        let rising = pts.iter().copied().filter(|p| peak.is_some_and(|k| p.0 <= k.0)).collect::<Vec<_>>();
+        let rising = pts
+            .iter()
+            .copied()
+            .filter(|p| peak.is_some_and(|k| p.0 <= k.0))
+            .collect::<Vec<_>>();
         let ok = match peak {
-            Some((v, z)) => (10.0..=18.0).contains(&v) && first_violation(&rising, true).is_none() && zt.is_some_and(|t| t >= 0.75 * z),
+            Some((v, z)) => {
+                (10.0..=18.0).contains(&v)
+                    && first_violation(&rising, true).is_none()
+                    && zt.is_some_and(|t| t >= 0.75 * z)
+            }
             None => false,
         };
         out.push(
@@ -1042,7 +1119,11 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
                     && comp(b, &lat_states, "phi") > comp(a, &lat_states, "phi");
                 out.push(c.outcome(
                     "v largest, r >= 0.05 at low speed; phi >= 0.05 and larger at the top speed",
-                    format!("{low} m/s: {}; {top} m/s: {}", describe(a, &lat_states), describe(b, &lat_states)),
+                    format!(
+                        "{low} m/s: {}; {top} m/s: {}",
+                        describe(a, &lat_states),
+                        describe(b, &lat_states)
+                    ),
                     ok,
                 ));
             }
@@ -1053,7 +1134,11 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     {
         let name = modes::LAT_NAMES[1];
         let ser = series(r, Block::Lateral, name);
-        let pts: Vec<(f64, f64)> = ser.iter().filter(|(v, _)| *v > 0.0).map(|(v, m)| (*v, -m.eigenvalue.re)).collect();
+        let pts: Vec<(f64, f64)> = ser
+            .iter()
+            .filter(|(v, _)| *v > 0.0)
+            .map(|(v, m)| (*v, -m.eigenvalue.re))
+            .collect();
         let notreal = real_negative(Block::Lateral, name);
         let s25 = pts.iter().find(|p| (p.0 - 25.0).abs() < 1e-9).map(|p| p.1);
         let st = pts.last().map(|p| p.1);
@@ -1077,10 +1162,18 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
             ),
         );
         let peak = pts.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
-        let rising: Vec<(f64, f64)> = pts.iter().copied().filter(|p| peak.is_some_and(|k| p.0 <= k.0)).collect();
+        let rising: Vec<(f64, f64)> = pts
+            .iter()
+            .copied()
+            .filter(|p| peak.is_some_and(|k| p.0 <= k.0))
+            .collect();
         let ok = notreal.is_empty()
             && match peak {
-                Some((v, s)) => (20.0..top).contains(&v) && first_violation(&rising, true).is_none() && st.is_some_and(|t| t >= 0.75 * s),
+                Some((v, s)) => {
+                    (20.0..top).contains(&v)
+                        && first_violation(&rising, true).is_none()
+                        && st.is_some_and(|t| t >= 0.75 * s)
+                }
                 None => false,
             };
         out.push(
@@ -1102,7 +1195,9 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
         );
         let c = Check::new(
             "yaw-roll-eigenvector",
-            &format!("Yaw-roll subsidence: near zero speed ({low} m/s) the yaw rate r couples with v"),
+            &format!(
+                "Yaw-roll subsidence: near zero speed ({low} m/s) the yaw rate r couples with v"
+            ),
             &format!("{src}, lateral (2)"),
             Basis::Reproduced,
         )
@@ -1119,8 +1214,16 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     // Roll oscillation: oscillatory throughout, damping grows with speed; some v, some r at speed.
     {
         let ser = series(r, Block::Lateral, modes::LAT_NAMES[2]);
-        let pts: Vec<(f64, f64)> = ser.iter().filter(|(v, _)| *v > 0.0).map(|(v, m)| (*v, m.damping_ratio)).collect();
-        let real_at: Vec<String> = ser.iter().filter(|(_, m)| is_real(m)).map(|(v, _)| format!("{v}")).collect();
+        let pts: Vec<(f64, f64)> = ser
+            .iter()
+            .filter(|(v, _)| *v > 0.0)
+            .map(|(v, m)| (*v, m.damping_ratio))
+            .collect();
+        let real_at: Vec<String> = ser
+            .iter()
+            .filter(|(_, m)| is_real(m))
+            .map(|(v, _)| format!("{v}"))
+            .collect();
         let viol = first_violation(&pts, true);
         let ok = real_at.is_empty() && viol.is_none() && !pts.is_empty();
         out.push(
@@ -1153,8 +1256,14 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
         match (at_speed(&ser, low), at_speed(&ser, top)) {
             (Some(a), Some(b)) => out.push(c.outcome(
                 "v >= 0.05 at both; r >= 0.05 at the top speed",
-                format!("{low} m/s: {}; {top} m/s: {}", describe(a, &lat_states), describe(b, &lat_states)),
-                comp(a, &lat_states, "v") >= SOME && comp(b, &lat_states, "v") >= SOME && comp(b, &lat_states, "r") >= SOME,
+                format!(
+                    "{low} m/s: {}; {top} m/s: {}",
+                    describe(a, &lat_states),
+                    describe(b, &lat_states)
+                ),
+                comp(a, &lat_states, "v") >= SOME
+                    && comp(b, &lat_states, "v") >= SOME
+                    && comp(b, &lat_states, "r") >= SOME,
             )),
             _ => out.push(c.error("-", "the sweep has no such mode at these speeds")),
         }
@@ -1208,9 +1317,12 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
         .iter()
         .zip(&rudders)
         .filter_map(|(r, d)| {
-            r.as_ref()
-                .err()
-                .map(|e| format!("{d} deg ({} does not close, residual {:.1e})", e.equation, e.residual))
+            r.as_ref().err().map(|e| {
+                format!(
+                    "{d} deg ({} does not close, residual {:.1e})",
+                    e.equation, e.residual
+                )
+            })
         })
         .collect();
     let no_turn = if failed.is_empty() {
@@ -1227,7 +1339,11 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
     .tol("criterion: |slope(25..30) / slope(0..5) - 1| >= 0.2", "a 20 % change of slope is plainly visible on a plot such as Fig. 16; less would look linear");
     let yaw: Vec<f64> = res
         .iter()
-        .map(|r| r.as_ref().map(|t| t.turn_rate_rad_s.to_degrees()).unwrap_or(f64::NAN))
+        .map(|r| {
+            r.as_ref()
+                .map(|t| t.turn_rate_rad_s.to_degrees())
+                .unwrap_or(f64::NAN)
+        })
         .collect();
     let at = |d: f64| {
         rudders
@@ -1247,7 +1363,11 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
                 sig((ratio - 1.0).abs()),
                 sig(small),
                 sig(large),
-                if no_turn.is_empty() { String::new() } else { format!("; {no_turn}") }
+                if no_turn.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {no_turn}")
+                }
             ),
             (ratio - 1.0).abs() >= 0.2,
         ));
@@ -1273,9 +1393,17 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
     out.push(if pairs.is_empty() {
         c.error("0", &no_turn)
     } else {
-        c.outcome("0", format!("{} (at +-{} deg)", sig(asym), plain(&pairs)), asym <= 1e-6)
+        c.outcome(
+            "0",
+            format!("{} (at +-{} deg)", sig(asym), plain(&pairs)),
+            asym <= 1e-6,
+        )
     });
-    let pos: Vec<f64> = rudders.iter().filter(|d| **d > 0.0 && at(**d).is_finite()).copied().collect();
+    let pos: Vec<f64> = rudders
+        .iter()
+        .filter(|d| **d > 0.0 && at(**d).is_finite())
+        .copied()
+        .collect();
     let c = Check::new(
         "turn-direction",
         "A positive rudder (trailing edge left) turns the ship to the left (negative yaw rate) at every deflection that has a steady turn",
@@ -1288,7 +1416,11 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
     } else {
         c.outcome(
             "r < 0 for delta > 0",
-            format!("r at +{} deg: {} deg/s", plain(&pos), fmt_list(&pos.iter().map(|d| at(*d)).collect::<Vec<_>>())),
+            format!(
+                "r at +{} deg: {} deg/s",
+                plain(&pos),
+                fmt_list(&pos.iter().map(|d| at(*d)).collect::<Vec<_>>())
+            ),
             pos.iter().all(|d| at(*d) < 0.0),
         )
     });
@@ -1312,21 +1444,44 @@ struct Response {
 fn fly_scenario(name: &str) -> Result<(Response, scenario::Scenario), String> {
     let mut sc = scenario::load(Some(name), None).map_err(|e| e.to_string())?;
     let m = load_model(&sc).map_err(|e| e.to_string())?;
-    let tr = trim_level(&m, sc.spec.trim.speed_m_s, sc.spec.trim.climb_deg.to_radians(), &sc.aids)
-        .map_err(|e| e.to_string())?;
+    let tr = trim_level(
+        &m,
+        sc.spec.trim.speed_m_s,
+        sc.spec.trim.climb_deg.to_radians(),
+        &sc.aids,
+    )
+    .map_err(|e| e.to_string())?;
     sc.plan.base = tr.inputs;
     let mut resp = Response {
         t: vec![],
         y: vec![],
         speed: vec![],
     };
-    let is_rudder = sc.plan.signals.iter().any(|s| s.command == sim::Command::Rudder);
-    sim::simulate(&m, &tr.state, &sc.plan, sc.integrator, sc.duration_s, |t, s, _| {
-        resp.t.push(t);
-        resp.y.push(if is_rudder { s.omega_rad_s.z } else { s.omega_rad_s.y }.to_degrees());
-        resp.speed.push((s.velocity_m_s - m.wind_body(s)).norm());
-        true
-    })
+    let is_rudder = sc
+        .plan
+        .signals
+        .iter()
+        .any(|s| s.command == sim::Command::Rudder);
+    sim::simulate(
+        &m,
+        &tr.state,
+        &sc.plan,
+        sc.integrator,
+        sc.duration_s,
+        |t, s, _| {
+            resp.t.push(t);
+            resp.y.push(
+                if is_rudder {
+                    s.omega_rad_s.z
+                } else {
+                    s.omega_rad_s.y
+                }
+                .to_degrees(),
+            );
+            resp.speed.push((s.velocity_m_s - m.wind_body(s)).norm());
+            true
+        },
+    )
     .map_err(|e| e.to_string())?;
     Ok((resp, sc))
 }
@@ -1349,23 +1504,22 @@ fn response_checks(out: &mut Vec<Check>) -> (Option<Response>, Option<Response>)
     .tol("10 % of the peak |q|", "a stable response settles; 10 % separates settling from a sustained or growing oscillation");
     let doublet = match fly_scenario("elevator_doublet") {
         Ok((r, sc)) => {
-            let start = sc
-                .plan
-                .signals
-                .iter()
-                .find_map(|s| match s.shape {
-                    Shape::Doublet { start_s, half_period_s, amplitude } => Some((start_s, half_period_s, amplitude)),
-                    _ => None,
-                });
+            let start = sc.plan.signals.iter().find_map(|s| match s.shape {
+                Shape::Doublet {
+                    start_s,
+                    half_period_s,
+                    amplitude,
+                } => Some((start_s, half_period_s, amplitude)),
+                _ => None,
+            });
             if let Some((t0, half, amp)) = start {
-                let first = r
-                    .t
-                    .iter()
-                    .zip(&r.y)
-                    .filter(|(t, _)| **t >= t0 && **t <= t0 + half)
-                    .map(|(_, y)| *y)
-                    .max_by(|a, b| a.abs().total_cmp(&b.abs()))
-                    .unwrap_or(0.0);
+                let first =
+                    r.t.iter()
+                        .zip(&r.y)
+                        .filter(|(t, _)| **t >= t0 && **t <= t0 + half)
+                        .map(|(_, y)| *y)
+                        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+                        .unwrap_or(0.0);
                 out.push(c1.outcome(
                     if amp > 0.0 { "q < 0" } else { "q > 0" },
                     format!("q = {} deg/s", sig(first)),
@@ -1376,10 +1530,18 @@ fn response_checks(out: &mut Vec<Check>) -> (Option<Response>, Option<Response>)
             }
             let tend = *r.t.last().unwrap_or(&0.0);
             let peak = r.y.iter().fold(0.0_f64, |a, y| a.max(y.abs()));
-            let tail = r.t.iter().zip(&r.y).filter(|(t, _)| **t >= tend - 10.0).fold(0.0_f64, |a, (_, y)| a.max(y.abs()));
+            let tail =
+                r.t.iter()
+                    .zip(&r.y)
+                    .filter(|(t, _)| **t >= tend - 10.0)
+                    .fold(0.0_f64, |a, (_, y)| a.max(y.abs()));
             out.push(c2.outcome(
                 "< 0.1",
-                format!("{} (peak {} deg/s)", sig(tail / peak.max(1e-300)), sig(peak)),
+                format!(
+                    "{} (peak {} deg/s)",
+                    sig(tail / peak.max(1e-300)),
+                    sig(peak)
+                ),
                 tail < 0.1 * peak,
             ));
             Some(r)
@@ -1409,7 +1571,11 @@ fn response_checks(out: &mut Vec<Check>) -> (Option<Response>, Option<Response>)
         Ok((r, sc)) => {
             let tend = *r.t.last().unwrap_or(&0.0);
             let fin = *r.y.last().unwrap_or(&f64::NAN);
-            let dev = r.t.iter().zip(&r.y).filter(|(t, _)| **t >= tend - 15.0).fold(0.0_f64, |a, (_, y)| a.max((y - fin).abs()));
+            let dev =
+                r.t.iter()
+                    .zip(&r.y)
+                    .filter(|(t, _)| **t >= tend - 15.0)
+                    .fold(0.0_f64, |a, (_, y)| a.max((y - fin).abs()));
             let sign = sc.plan.signals.iter().find_map(|s| match s.shape {
                 Shape::Step { value, .. } if s.command == sim::Command::Rudder => Some(value),
                 _ => None,
@@ -1417,11 +1583,19 @@ fn response_checks(out: &mut Vec<Check>) -> (Option<Response>, Option<Response>)
             let ok_sign = sign.is_some_and(|v| v.signum() == -fin.signum());
             out.push(c3.outcome(
                 "settled, r < 0",
-                format!("final r {} deg/s, last-15 s deviation {}", sig(fin), sig(dev / fin.abs().max(1e-300))),
+                format!(
+                    "final r {} deg/s, last-15 s deviation {}",
+                    sig(fin),
+                    sig(dev / fin.abs().max(1e-300))
+                ),
                 dev <= 0.02 * fin.abs() && ok_sign,
             ));
             let target = sc.spec.trim.speed_m_s;
-            let worst = r.speed.iter().fold(0.0_f64, |a, v| a.max((v - target).abs())) / target;
+            let worst = r
+                .speed
+                .iter()
+                .fold(0.0_f64, |a, v| a.max((v - target).abs()))
+                / target;
             out.push(c4.outcome("<= 0.05", sig(worst), worst <= 0.05));
             Some(r)
         }
@@ -1482,8 +1656,13 @@ pub fn run_checks() -> Result<Report, InputError> {
             mode_checks(r, &mut out);
         }
         None => out.push(
-            Check::new("modes-sweep", "Skyship-500 mode sweep over 0..30 m/s", "paper Sec. VI.C", Basis::Reproduced)
-                .error("a sweep", sweep_error.clone().unwrap_or_default()),
+            Check::new(
+                "modes-sweep",
+                "Skyship-500 mode sweep over 0..30 m/s",
+                "paper Sec. VI.C",
+                Basis::Reproduced,
+            )
+            .error("a sweep", sweep_error.clone().unwrap_or_default()),
         ),
     }
 
@@ -1613,7 +1792,15 @@ fn verdict_label(c: &Check, v: &Verdict) -> String {
 
 fn text_table(rep: &Report) -> String {
     let widths = [34, 46, 26, 22, 22, 18, 12];
-    let heads = ["id", "claim", "source", "expected", "ours", "tolerance", "verdict"];
+    let heads = [
+        "id",
+        "claim",
+        "source",
+        "expected",
+        "ours",
+        "tolerance",
+        "verdict",
+    ];
     let mut s = String::new();
     let row = |cells: [String; 7], s: &mut String| {
         let wrapped: Vec<Vec<String>> = cells.iter().zip(widths).map(|(c, w)| wrap(c, w)).collect();
@@ -1628,7 +1815,15 @@ fn text_table(rep: &Report) -> String {
         }
     };
     row(heads.map(String::from), &mut s);
-    let _ = writeln!(s, "{}", widths.iter().map(|w| "-".repeat(*w)).collect::<Vec<_>>().join("-+-"));
+    let _ = writeln!(
+        s,
+        "{}",
+        widths
+            .iter()
+            .map(|w| "-".repeat(*w))
+            .collect::<Vec<_>>()
+            .join("-+-")
+    );
     for (c, v) in rep.checks.iter().zip(&rep.verdicts) {
         row(
             [
@@ -1642,10 +1837,23 @@ fn text_table(rep: &Report) -> String {
             ],
             &mut s,
         );
-        let _ = writeln!(s, "{}", widths.iter().map(|w| " ".repeat(*w)).collect::<Vec<_>>().join(" | ").trim_end());
+        let _ = writeln!(
+            s,
+            "{}",
+            widths
+                .iter()
+                .map(|w| " ".repeat(*w))
+                .collect::<Vec<_>>()
+                .join(" | ")
+                .trim_end()
+        );
     }
     let (p, f, k) = counts(&rep.verdicts);
-    let _ = writeln!(s, "{p} passed, {f} failed, {k} known misses ({} checks)", rep.checks.len());
+    let _ = writeln!(
+        s,
+        "{p} passed, {f} failed, {k} known misses ({} checks)",
+        rep.checks.len()
+    );
     for (c, v) in rep.checks.iter().zip(&rep.verdicts) {
         if let Verdict::KnownMiss(r) = v {
             let _ = writeln!(s, "known miss {}: {r}", c.id);
@@ -1700,7 +1908,9 @@ fn esc(s: &str) -> String {
 fn bar_svg(title: &str, panels: &[(&str, Vec<(&str, f64)>)]) -> String {
     let (w, ph, top, gap) = (960.0, 200.0, 40.0, 40.0);
     let h = top + panels.len() as f64 * (ph + gap) + 10.0;
-    let colors = ["#7f7f7f", "#1f77b4", "#d62728", "#bdbdbd", "#9ecae1", "#fc9272"];
+    let colors = [
+        "#7f7f7f", "#1f77b4", "#d62728", "#bdbdbd", "#9ecae1", "#fc9272",
+    ];
     let mut s = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Arial, sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/><text x="{}" y="24" font-size="16" text-anchor="middle">{}</text>"#,
         w / 2.0,
@@ -1764,27 +1974,51 @@ fn html_report(rep: &Report) -> String {
             panels: vec![
                 Panel {
                     ylabel: "long. Re(lambda) (1/s)".into(),
-                    series: modes::LONG_NAMES.iter().map(|n| pick(Block::Longitudinal, n, &|m| m.eigenvalue.re)).collect(),
+                    series: modes::LONG_NAMES
+                        .iter()
+                        .map(|n| pick(Block::Longitudinal, n, &|m| m.eigenvalue.re))
+                        .collect(),
                     log_x: false,
                 },
                 Panel {
                     ylabel: "pitch-incidence zeta, wn".into(),
                     series: vec![
-                        Series { label: "damping ratio".into(), ..pick(Block::Longitudinal, modes::LONG_NAMES[2], &|m| m.damping_ratio) },
-                        Series { label: "wn (rad/s)".into(), ..pick(Block::Longitudinal, modes::LONG_NAMES[2], &|m| m.natural_frequency_rad_s) },
+                        Series {
+                            label: "damping ratio".into(),
+                            ..pick(Block::Longitudinal, modes::LONG_NAMES[2], &|m| {
+                                m.damping_ratio
+                            })
+                        },
+                        Series {
+                            label: "wn (rad/s)".into(),
+                            ..pick(Block::Longitudinal, modes::LONG_NAMES[2], &|m| {
+                                m.natural_frequency_rad_s
+                            })
+                        },
                     ],
                     log_x: false,
                 },
                 Panel {
                     ylabel: "lat. Re(lambda) (1/s)".into(),
-                    series: modes::LAT_NAMES.iter().map(|n| pick(Block::Lateral, n, &|m| m.eigenvalue.re)).collect(),
+                    series: modes::LAT_NAMES
+                        .iter()
+                        .map(|n| pick(Block::Lateral, n, &|m| m.eigenvalue.re))
+                        .collect(),
                     log_x: false,
                 },
                 Panel {
                     ylabel: "roll oscillation zeta, wn".into(),
                     series: vec![
-                        Series { label: "damping ratio".into(), ..pick(Block::Lateral, modes::LAT_NAMES[2], &|m| m.damping_ratio) },
-                        Series { label: "wn (rad/s)".into(), ..pick(Block::Lateral, modes::LAT_NAMES[2], &|m| m.natural_frequency_rad_s) },
+                        Series {
+                            label: "damping ratio".into(),
+                            ..pick(Block::Lateral, modes::LAT_NAMES[2], &|m| m.damping_ratio)
+                        },
+                        Series {
+                            label: "wn (rad/s)".into(),
+                            ..pick(Block::Lateral, modes::LAT_NAMES[2], &|m| {
+                                m.natural_frequency_rad_s
+                            })
+                        },
                     ],
                     log_x: false,
                 },
@@ -1828,14 +2062,26 @@ fn html_report(rep: &Report) -> String {
         let fig = Figure {
             title: format!(
                 "Steady-turn yaw rate at 25 kt (form of Fig. 16){}",
-                t.radius_hull_lengths.map(|r| format!("; radius at 30 deg: {r:.2} hull lengths")).unwrap_or_default()
+                t.radius_hull_lengths
+                    .map(|r| format!("; radius at 30 deg: {r:.2} hull lengths"))
+                    .unwrap_or_default()
             ),
             xlabel: "rudder (deg, trailing edge left positive)".into(),
             panels: vec![Panel {
                 ylabel: "yaw rate (deg/s)".into(),
                 series: vec![
-                    Series { label: "steady turn".into(), x: t.rudder_deg.clone(), y: t.yaw_rate_deg_s.clone(), markers: false },
-                    Series { label: "small-angle slope".into(), x: t.rudder_deg.clone(), y: t.rudder_deg.iter().map(|d| d * slope).collect(), markers: false },
+                    Series {
+                        label: "steady turn".into(),
+                        x: t.rudder_deg.clone(),
+                        y: t.yaw_rate_deg_s.clone(),
+                        markers: false,
+                    },
+                    Series {
+                        label: "small-angle slope".into(),
+                        x: t.rudder_deg.clone(),
+                        y: t.rudder_deg.iter().map(|d| d * slope).collect(),
+                        markers: false,
+                    },
                 ],
                 log_x: false,
             }],
@@ -1843,7 +2089,12 @@ fn html_report(rep: &Report) -> String {
         figs.push(("Steady turns (Fig. 16)".into(), fig.to_svg()));
     }
     if !rep.aero.is_empty() {
-        let col = |k: usize| rep.aero.iter().map(|r| [r.0, r.1, r.2, r.3, r.4][k]).collect::<Vec<_>>();
+        let col = |k: usize| {
+            rep.aero
+                .iter()
+                .map(|r| [r.0, r.1, r.2, r.3, r.4][k])
+                .collect::<Vec<_>>()
+        };
         let a = col(0);
         let fig = Figure {
             title: "Skyship-500 C_N and C_m vs alpha at 25 kt (form of Fig. 13; area V^(2/3), length V^(1/3), about the CV)".into(),
@@ -1859,17 +2110,42 @@ fn html_report(rep: &Report) -> String {
                 ], log_x: false },
             ],
         };
-        figs.push(("Normal force and pitching moment (Fig. 13 form)".into(), fig.to_svg()));
+        figs.push((
+            "Normal force and pitching moment (Fig. 13 form)".into(),
+            fig.to_svg(),
+        ));
     }
     let mut resp_panels = Vec::new();
     if let Some(d) = &rep.doublet {
-        resp_panels.push(Panel { ylabel: "q (deg/s), doublet".into(), series: vec![Series { label: "elevator doublet".into(), x: every(&d.t, 10), y: every(&d.y, 10), markers: false }], log_x: false });
+        resp_panels.push(Panel {
+            ylabel: "q (deg/s), doublet".into(),
+            series: vec![Series {
+                label: "elevator doublet".into(),
+                x: every(&d.t, 10),
+                y: every(&d.y, 10),
+                markers: false,
+            }],
+            log_x: false,
+        });
     }
     if let Some(d) = &rep.step {
-        resp_panels.push(Panel { ylabel: "r (deg/s), rudder step".into(), series: vec![Series { label: "rudder step".into(), x: every(&d.t, 10), y: every(&d.y, 10), markers: false }], log_x: false });
+        resp_panels.push(Panel {
+            ylabel: "r (deg/s), rudder step".into(),
+            series: vec![Series {
+                label: "rudder step".into(),
+                x: every(&d.t, 10),
+                y: every(&d.y, 10),
+                markers: false,
+            }],
+            log_x: false,
+        });
     }
     if !resp_panels.is_empty() {
-        let fig = Figure { title: "Responses at 25 kt (forms of Figs. 14b and 15b)".into(), xlabel: "time (s)".into(), panels: resp_panels };
+        let fig = Figure {
+            title: "Responses at 25 kt (forms of Figs. 14b and 15b)".into(),
+            xlabel: "time (s)".into(),
+            panels: resp_panels,
+        };
         figs.push(("Responses (Figs. 14, 15)".into(), fig.to_svg()));
     }
 
@@ -1883,7 +2159,10 @@ td.id{font-family:monospace;white-space:nowrap}.small{font-size:12px;color:#555}
 .grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(560px,1fr));gap:16px}figure{margin:0}figcaption{font-weight:bold;margin:4px 0}\
 .summary span{display:inline-block;padding:4px 10px;margin-right:8px;border-radius:4px}.sp{background:#d9f2d9}.sf{background:#f8d0d0}.sk{background:#fdf0c8}\n";
     h += "</style></head><body>\n";
-    let _ = writeln!(h, "<h1>Model validation: closed forms and Li &amp; Nahon (2007)</h1>");
+    let _ = writeln!(
+        h,
+        "<h1>Model validation: closed forms and Li &amp; Nahon (2007)</h1>"
+    );
     let _ = writeln!(
         h,
         "<p>Generated by <code>airship validate</code> (airship {}). Every verdict is computed from the model when the command runs. Sources: Li &amp; Nahon, \"Modeling and Simulation of Airship Dynamics\", <i>J. Guidance, Control, and Dynamics</i> 30(6), 2007 (cited by section, equation, table and figure); Lamb, <i>Hydrodynamics</i> (1932) sec. 373; DNV-RP-H103 Table A-2; thin-airfoil theory (Glauert).</p>",
@@ -1897,7 +2176,12 @@ td.id{font-family:monospace;white-space:nowrap}.small{font-size:12px;color:#555}
     h += "<p class=\"small\">Basis: <b>closed form</b> = against a closed form or exact property; <b>reproduced</b> = against a statement or number of the paper not used to choose anything; <b>calibrated</b> = against a claim that was used to choose an estimated parameter (so agreement is not independent evidence). A <b>known miss</b> is a failing check accepted with a stated reason.</p>\n";
     h += "<h2>Figures</h2>\n<div class=\"grid\">\n";
     for (title, svg) in &figs {
-        let _ = writeln!(h, "<figure><figcaption>{}</figcaption>\n{}</figure>", esc(title), svg);
+        let _ = writeln!(
+            h,
+            "<figure><figcaption>{}</figcaption>\n{}</figure>",
+            esc(title),
+            svg
+        );
     }
     h += "</div>\n";
     h += "<h2>Checks</h2>\n<table><tr><th>id</th><th>claim</th><th>source</th><th>expected</th><th>ours</th><th>tolerance</th><th>verdict</th></tr>\n";
