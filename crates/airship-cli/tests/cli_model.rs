@@ -24,8 +24,8 @@ fn vehicle_json_has_the_promised_keys() {
     assert_eq!(v["environment"]["air_density_kg_m3"], 1.225);
     let fins = v["fins"].as_array().unwrap();
     assert_eq!(fins.len(), 4);
-    // Trapezoid (8.3 + 7.0)/2 x 8.48 = 64.87 m^2, the lead's 65 m^2.
-    assert!((fins[0]["area_m2"].as_f64().unwrap() - 64.872).abs() < 1e-9);
+    // Trapezoid (8.0 + 5.0)/2 x 4.25 = 27.625 m^2 (the estimate in vehicles/skyship500.toml).
+    assert!((fins[0]["area_m2"].as_f64().unwrap() - 27.625).abs() < 1e-9);
 }
 
 #[test]
@@ -122,13 +122,13 @@ fn bad_vehicle_files_name_file_field_line_and_problem() {
         &["mass.inertia_kg_m2.iyy", "finite", "LINE"],
     );
     bad_vehicle(
-        "root_le_station_m = 34.49",
+        "root_le_station_m = 34.64",
         "root_le_station_m = 48.0",
         &["fins[0].root_le_station_m", "outside the hull", "LINE"],
     );
     bad_vehicle(
-        "chord_ratio = 0.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
-        "chord_ratio = 1.4, max_deflection_deg = 30.0, rudder_gain = 1.0",
+        "chord_ratio = 0.4, max_deflection_deg = 30.0, elevator_gain = 0.5",
+        "chord_ratio = 1.4, max_deflection_deg = 30.0, elevator_gain = 0.5",
         &["fins[0].control.chord_ratio", "LINE"],
     );
     bad_vehicle(

@@ -311,7 +311,8 @@ impl Model {
         let rho = self.rho;
         let still_air = wind_b == Vector3::zeros();
         if !S::ITEMISED && still_air {
-            // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity.
+            // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity (M_A as the
+            // coupling takes it).
             let v = &air.v_air;
             let w = &air.omega;
             let ph = self
@@ -338,7 +339,7 @@ impl Model {
             );
             sink.add(
                 Term::AddedMassCoupling,
-                added_mass::coupling(&self.added_mass_blocks, &air),
+                added_mass::coupling(&self.coupling_blocks, &air),
             );
         }
         if !still_air {
@@ -367,6 +368,16 @@ impl Model {
                     flows
                 }
             };
+            // A fin whose axial flow comes from the tail takes its mirrored geometry (reference
+            // point, loading and downwash); the axial velocity is the same at both reference points.
+            let mut reversed = [false; FinBatch::LANES];
+            let mut flows = flows;
+            for ((flow, fin), rev) in flows.iter_mut().zip(fins).zip(&mut reversed) {
+                if flow.u < 0.0 {
+                    *flow = fin.reverse.aero.flow(rho, &air);
+                    *rev = true;
+                }
+            }
             for (flow, fin) in flows.iter().zip(fins) {
                 sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
                 if let Some(flap) = &fin.flap {
@@ -377,13 +388,19 @@ impl Model {
                 }
             }
             let mut lift = Wrench::ZERO;
-            for (flow, fin) in flows.iter().zip(fins) {
-                let c = fin.aero.lift_scale(flow);
-                if S::ITEMISED {
-                    sink.add(Term::FinNormal, fin.aero.normal_unit * c);
-                    sink.add(Term::FinDownwashOnHull, fin.downwash.unit(&fin.aero) * c);
+            for ((flow, fin), &rev) in flows.iter().zip(fins).zip(&reversed) {
+                let (aero, downwash, unit) = if rev {
+                    let r = &fin.reverse;
+                    (&r.aero, &r.downwash, &r.lift_unit)
                 } else {
-                    lift += fin.lift_unit * c;
+                    (&fin.aero, &fin.downwash, &fin.lift_unit)
+                };
+                let c = aero.lift_scale(flow);
+                if S::ITEMISED {
+                    sink.add(Term::FinNormal, aero.normal_unit * c);
+                    sink.add(Term::FinDownwashOnHull, downwash.unit(aero) * c);
+                } else {
+                    lift += *unit * c;
                 }
             }
             if !S::ITEMISED {

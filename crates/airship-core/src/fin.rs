@@ -71,6 +71,10 @@ pub struct FinGeometry {
     pub station_end_m: f64,
     /// Quadrature of the planform: (station, s, weight incl. chord, dDeltaCp/dalpha and (1+R^2/s^2)).
     planform: Vec<(f64, f64, f64)>,
+    /// Whether this is the geometry seen by a flow from the tail (u < 0): the chordwise loading is
+    /// mirrored (the trailing edge leads), the reference point is a quarter chord from the trailing
+    /// edge, and the downwash trails towards the nose.
+    pub tail_leads: bool,
 }
 
 /// (sin, cos) of an angle in degrees, exact at multiples of 90 and with exactly mirrored values in
@@ -93,7 +97,17 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
 }
 
 impl FinGeometry {
+    /// The fin as the paper describes it, for flow from the nose.
     pub fn new(spec: &FinSpec, hull: &Hull) -> FinGeometry {
+        Self::build(spec, hull, false)
+    }
+
+    /// The same fin for flow from the tail (u < 0): the mirror image of the paper's construction.
+    pub fn tail_leading(spec: &FinSpec, hull: &Hull) -> FinGeometry {
+        Self::build(spec, hull, true)
+    }
+
+    fn build(spec: &FinSpec, hull: &Hull, tail_leads: bool) -> FinGeometry {
         let phi = spec.roll_angle_deg.to_radians();
         let (sin_phi, cos_phi) = sin_cos_deg(spec.roll_angle_deg);
         let normal = Vector3::new(0.0, cos_phi, -sin_phi);
@@ -105,7 +119,12 @@ impl FinGeometry {
         let aspect = 2.0 * spec.span_m * spec.span_m / area;
         let half_chord_sweep =
             (tan_le + (spec.tip_chord_m - spec.root_chord_m) / (2.0 * spec.span_m)).atan();
-        let chord_pts = chordwise_points(&spec.chordwise);
+        let mut chord_pts = chordwise_points(&spec.chordwise);
+        if tail_leads {
+            for p in &mut chord_pts {
+                p.0 = 1.0 - p.0;
+            }
+        }
         let section_lift_slope: f64 = chord_pts.iter().map(|p| p.1).sum();
         let tip_le = spec.root_le_station_m + spec.span_m * tan_le;
         let mut g = FinGeometry {
@@ -132,10 +151,12 @@ impl FinGeometry {
             station_end_m: (spec.root_le_station_m + spec.root_chord_m)
                 .max(tip_le + spec.tip_chord_m),
             planform: Vec::new(),
+            tail_leads,
         };
         let s_mid = 0.5 * (s_root + s_tip);
         g.mid_chord_m = g.chord(s_mid);
-        let qc_station = g.le_station(s_mid) + 0.25 * g.mid_chord_m;
+        let qc = if tail_leads { 0.75 } else { 0.25 };
+        let qc_station = g.le_station(s_mid) + qc * g.mid_chord_m;
         g.reference_point_m = Vector3::new(hull.x_of(qc_station), 0.0, 0.0) + s_mid * span_dir;
         for (s, ws) in quad::points(s_root, s_tip, SPAN_PANELS) {
             let c = g.chord(s);
@@ -192,11 +213,13 @@ impl FinGeometry {
 
     /// Eq. (22) kernel integral g(eps) of this fin at a centreline station: the downwash there is
     /// V (C_L_alpha/C_l_alpha) alpha_F g along the fin's lift direction. See docs/model.md for the
-    /// derivation (a horseshoe vortex per planform element).
+    /// derivation (a horseshoe vortex per planform element). Distances are measured downstream:
+    /// aft for the paper's geometry, forward when the tail leads.
     pub fn downwash_kernel(&self, station: f64) -> f64 {
+        let dir = if self.tail_leads { -1.0 } else { 1.0 };
         self.planform
             .iter()
-            .map(|&(st, s, w)| w * downwash_element(station - st, s))
+            .map(|&(st, s, w)| w * downwash_element(dir * (station - st), s))
             .sum()
     }
 

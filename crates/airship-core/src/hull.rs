@@ -100,6 +100,22 @@ fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
 /// Panels used for every hull integral (5 Gauss points each).
 const HULL_PANELS: usize = 400;
 
+impl ProfileSpec {
+    /// The same profile turned end for end (tail first).
+    pub fn mirrored(&self) -> ProfileSpec {
+        match self {
+            ProfileSpec::Ellipsoid => ProfileSpec::Ellipsoid,
+            ProfileSpec::Table {
+                x_over_l,
+                r_over_rmax,
+            } => ProfileSpec::Table {
+                x_over_l: x_over_l.iter().rev().map(|x| 1.0 - x).collect(),
+                r_over_rmax: r_over_rmax.iter().rev().copied().collect(),
+            },
+        }
+    }
+}
+
 /// Resolved hull: the profile plus its geometry-only integrals.
 #[derive(Debug, Clone)]
 pub struct Hull {

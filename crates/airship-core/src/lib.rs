@@ -6,6 +6,7 @@
 //! [`model::Model::derivative`] / [`model::Model::terms`] evaluate Eq. (1) and each of its terms.
 //! See docs/model.md for every term, its equation and sign convention.
 
+pub mod aero;
 pub mod eom;
 pub mod factors;
 pub mod fastmath;

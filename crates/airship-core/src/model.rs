@@ -10,7 +10,7 @@ use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
-use crate::vehicle::{InertiaPoint, SpecError, VehicleSpec};
+use crate::vehicle::{FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// One fin with everything its terms need.
@@ -21,6 +21,16 @@ pub struct FinModel {
     pub flap: Option<Flap>,
     /// Normal force plus induced hull force per unit of the fin's lift scale (they share it), for
     /// evaluations that only need the sum.
+    pub lift_unit: crate::terms::Wrench,
+    /// The same fin when the tail leads (u_F < 0): mirrored loading, reference point and downwash.
+    pub reverse: FinReverse,
+}
+
+/// A fin's normal-force and downwash terms for flow from the tail (docs/model.md, "Reverse flow").
+#[derive(Debug, Clone)]
+pub struct FinReverse {
+    pub aero: FinAero,
+    pub downwash: DownwashGeometry,
     pub lift_unit: crate::terms::Wrench,
 }
 
@@ -44,8 +54,12 @@ pub struct Model {
     /// M_A = M_AH + M_AF (Eq. 7).
     pub added_mass: Matrix6<f64>,
     pub added_mass_blocks: Blocks,
-    /// M + M_A: without wind, the rigid-body inertial terms and the added-mass coupling are one
-    /// Kirchhoff expression in it.
+    /// The added mass of the velocity coupling of Eq. (6): M_A (the paper's form) or M_AH
+    /// (`fin_added_mass_coupling = "mass_matrix_only"`).
+    pub coupling_added_mass: Matrix6<f64>,
+    pub coupling_blocks: Blocks,
+    /// M + the coupling's added mass: without wind, the rigid-body inertial terms and the
+    /// added-mass coupling are one Kirchhoff expression in it.
     pub total_mass: SplitMatrix6,
     /// (M + M_A)^-1 as applied on the derivative path.
     pub total_mass_inverse_op: SplitMatrix6,
@@ -156,6 +170,11 @@ impl Model {
             .fixed_view_mut::<3, 3>(3, 3)
             .copy_from(&inertia_cv);
 
+        let mirrored = Hull::new(
+            spec.hull.length_m,
+            spec.hull.max_diameter_m,
+            &spec.hull.profile.mirrored(),
+        );
         let geoms: Vec<FinGeometry> = spec
             .fins
             .iter()
@@ -165,6 +184,10 @@ impl Model {
         let added_mass_fins =
             added_mass::fin_matrix(&geoms, &hull, rho, ae.fin_added_mass_efficiency);
         let added_mass = added_mass_hull + added_mass_fins;
+        let coupling_added_mass = match ae.fin_added_mass_coupling {
+            FinAddedMassCoupling::Paper => added_mass,
+            FinAddedMassCoupling::MassMatrixOnly => added_mass_hull,
+        };
         let total_mass_inverse = (mass_matrix + added_mass).try_inverse().ok_or(SpecError {
             field: "mass".into(),
             message: "the total mass matrix M + M_A is singular".into(),
@@ -173,7 +196,8 @@ impl Model {
         let eta = ae
             .crossflow_eta
             .unwrap_or_else(|| factors::crossflow_eta(hull.fineness()));
-        let crossflow = CrossflowGeometry::new(&hull, &lamb, eta, ae.crossflow_drag_coefficient);
+        let crossflow =
+            CrossflowGeometry::new(&hull, &mirrored, &lamb, eta, ae.crossflow_drag_coefficient);
         let hull_area = ae
             .hull_drag_area_m2
             .unwrap_or(hull.volume_m3.powf(2.0 / 3.0));
@@ -241,17 +265,22 @@ impl Model {
                         d
                     }
                 };
-                let aero = FinAero::new(
-                    geom,
-                    kappa,
-                    fs.stall_angle_deg.to_radians(),
-                    ae.fin_axial_drag_coefficient * fin_ref_area * share,
-                );
+                let axial_cd_area = ae.fin_axial_drag_coefficient * fin_ref_area * share;
+                let stall = fs.stall_angle_deg.to_radians();
+                let aero = FinAero::new(geom, kappa, stall, axial_cd_area);
+                let rev_geom = FinGeometry::tail_leading(fs, &hull);
+                let rev_downwash = DownwashGeometry::new(&rev_geom, &hull);
+                let rev_aero = FinAero::new(rev_geom, kappa, stall, axial_cd_area);
                 FinModel {
                     lift_unit: aero.normal_unit + downwash.unit(&aero),
                     aero,
                     downwash,
                     flap,
+                    reverse: FinReverse {
+                        lift_unit: rev_aero.normal_unit + rev_downwash.unit(&rev_aero),
+                        aero: rev_aero,
+                        downwash: rev_downwash,
+                    },
                 }
             })
             .collect();
@@ -260,14 +289,18 @@ impl Model {
             hull.volume_m3,
             hull.cv_from_nose_m,
             hull.volume_second_moment_m5,
-            crossflow.int_2r_x,
-            crossflow.int_ds_x,
+            crossflow.forward.int_2r_x,
+            crossflow.forward.int_ds_x,
+            crossflow.reverse.int_2r_x,
+            crossflow.reverse.int_ds_x,
         ];
         if !derived.iter().all(|v| v.is_finite())
             || !total_mass_inverse.iter().all(|v| v.is_finite())
-            || !fins
-                .iter()
-                .all(|f| f.downwash.int_h_m2.is_finite() && f.aero.geom.int_0.is_finite())
+            || !fins.iter().all(|f| {
+                f.downwash.int_h_m2.is_finite()
+                    && f.reverse.downwash.int_h_m2.is_finite()
+                    && f.aero.geom.int_0.is_finite()
+            })
         {
             return Err(SpecError {
                 field: "hull".into(),
@@ -287,7 +320,9 @@ impl Model {
             added_mass_hull,
             added_mass_fins,
             added_mass_blocks: Blocks::of(&added_mass),
-            total_mass: SplitMatrix6::new(mass_matrix + added_mass),
+            coupling_blocks: Blocks::of(&coupling_added_mass),
+            total_mass: SplitMatrix6::new(mass_matrix + coupling_added_mass),
+            coupling_added_mass,
             total_mass_inverse_op: SplitMatrix6::new(total_mass_inverse),
             added_mass,
             total_mass_inverse,

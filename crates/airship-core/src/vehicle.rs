@@ -170,9 +170,26 @@ pub struct AeroSpec {
     /// Which published plain-flap eta_d curve (Fig. 10) to use.
     #[serde(default)]
     pub flap_eta_d: EtaDSource,
-    /// eta_f of Eq. (10); absent = thin-plate 3-D efficiency at the fins' aspect ratio.
+    /// eta_f of Eq. (10); absent = the thin-plate value on the strip basis
+    /// ([`crate::factors::fin_added_mass_efficiency`]).
     #[serde(default)]
     pub fin_added_mass_efficiency: Option<f64>,
+    /// Whether the fins' added mass also enters the velocity (Kirchhoff) coupling of Eq. (6).
+    #[serde(default)]
+    pub fin_added_mass_coupling: FinAddedMassCoupling,
+}
+
+/// Where the fins' added mass M_AF acts (docs/model.md, "Fin added mass in the coupling").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FinAddedMassCoupling {
+    /// The paper's form: M_A = M_AH + M_AF everywhere, so the fins' Munk couple acts in steady flight.
+    #[default]
+    Paper,
+    /// M_AF in the mass matrix only; the velocity coupling uses the hull's M_AH. The fins' steady
+    /// loading (Eqs. 16-20, centre of pressure at the quarter chord) already contains their Munk
+    /// couple, which the paper's form may count twice.
+    MassMatrixOnly,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

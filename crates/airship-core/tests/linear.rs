@@ -59,9 +59,12 @@ fn pitch_row_of_a_matches_the_munk_derivative() {
     let rows = [0usize, 4, 1, 5, 2, 6];
     let col_w = 1;
     let dmdw: f64 = (0..6).map(|k| mt[(4, k)] * lm.a[(rows[k], col_w)]).sum();
-    let munk = (m.added_mass[(2, 2)] - m.added_mass[(0, 0)]) * u;
+    // The Munk moment comes from the coupling's added mass (M_AH for this vehicle's
+    // `mass_matrix_only` option); the inertia from the whole M + M_A.
+    let ma = &m.coupling_added_mass;
+    let munk = (ma[(2, 2)] - ma[(0, 0)]) * u;
     let cf = &m.crossflow;
-    let pot = -1.225 * u * cf.k2_minus_k1 * cf.int_ds_x;
+    let pot = -1.225 * u * cf.k2_minus_k1 * cf.forward.int_ds_x;
     let want = munk + pot;
     assert!(munk > 0.0, "Munk is destabilising");
     // 1e-6 relative: the central-difference truncation error at h = 1e-5 V.

@@ -227,7 +227,11 @@ fn fin_pair_on_a_vanishing_hull_has_the_thin_plate_added_mass() {
         let chord = 4.0;
         let span = b_over_c * chord;
         let m = plate_pair(chord, span);
-        let (short, long) = if span < chord { (span, chord) } else { (chord, span) };
+        let (short, long) = if span < chord {
+            (span, chord)
+        } else {
+            (chord, span)
+        };
         let expected = rho * c_a * PI / 4.0 * short * short * long;
         let got = m.added_mass_fins[(1, 1)];
         assert!(
@@ -335,7 +339,7 @@ fn crossflow_is_finite_and_continuous_at_zero_crossflow_and_zero_speed() {
 fn crossflow_eps0_rule() {
     // eps0 = 0.378 L + 0.527 eps1 (Eq. 11); ellipsoid: dS/deps is most negative at the tail, eps1 = L.
     let m = common::ellipsoid();
-    assert!((m.crossflow.eps0_m - 0.905 * 20.0).abs() < 1e-9);
+    assert!((m.crossflow.eps0_m() - 0.905 * 20.0).abs() < 1e-9);
     assert!((m.crossflow.eta - factors::crossflow_eta(4.0)).abs() < 1e-15);
 }
 
@@ -387,7 +391,7 @@ fn fins_alone_are_statically_stable_and_damp_rates() {
 
 #[test]
 fn fin_force_saturates_at_stall() {
-    let m = common::skyship();
+    let m = common::plus_tail_skyship();
     let f = &m.fins[1]; // starboard
     let at = |deg: f64| {
         let a = deg.to_radians();
@@ -545,7 +549,7 @@ fn positive_elevator_pitches_nose_down_and_positive_rudder_yaws_nose_left() {
 #[test]
 fn flap_lift_is_eq24() {
     // Delta C_L = C_L_alpha tau eta_d k3D delta on the fin area at the fin's q0 (one fin, 5 deg).
-    let m = common::skyship();
+    let m = common::plus_tail_skyship();
     let f = &m.fins[1];
     let flap = f.flap.as_ref().unwrap();
     let flow = f.aero.flow(1.225, &air([10.0, 0.0, 0.0], [0.0; 3]));
@@ -855,4 +859,186 @@ fn batched_fin_flows_match_the_per_fin_flow() {
     let mut spec = common::skyship_spec();
     spec.fins[1].stall_angle_deg = 40.0;
     assert!(Model::new(&spec).unwrap().fin_batches[0].is_none());
+}
+
+// ---------------------------------------------------------------- Reverse flow (u < 0)
+
+/// The spec turned end for end: profile mirrored, every fin's leading edge where its trailing edge
+/// was (a trapezoid stays a trapezoid), CG, thrusters and inertia products mirrored in x.
+fn mirrored_spec(s: &airship_core::VehicleSpec) -> airship_core::VehicleSpec {
+    let mut m = s.clone();
+    let l = s.hull.length_m;
+    m.hull.profile = s.hull.profile.mirrored();
+    for f in &mut m.fins {
+        let tan_le = f.le_sweep_deg.to_radians().tan();
+        let root_te = f.root_le_station_m + f.root_chord_m;
+        f.root_le_station_m = l - root_te;
+        let tan_le_m = -tan_le + (f.root_chord_m - f.tip_chord_m) / f.span_m;
+        f.le_sweep_deg = tan_le_m.atan().to_degrees();
+    }
+    m.mass.cg_m[0] = -m.mass.cg_m[0];
+    m.thrusters.clear();
+    m
+}
+
+/// Hull and fin aerodynamic terms (no gravity, thrust or inertia) at an air-relative motion.
+fn aero_terms(m: &Model, v: [f64; 3], w: [f64; 3]) -> [airship_core::Wrench; 3] {
+    let s = State {
+        velocity_m_s: Vector3::from(v),
+        omega_rad_s: Vector3::from(w),
+        ..State::rest()
+    };
+    let t = m.terms(&s, &Inputs::default());
+    [t.hull_viscous, t.fin_normal, t.fin_downwash_on_hull]
+}
+
+fn mirror_wrench(w: &airship_core::Wrench) -> airship_core::Wrench {
+    airship_core::Wrench {
+        force: Vector3::new(-w.force.x, w.force.y, w.force.z),
+        moment: Vector3::new(w.moment.x, -w.moment.y, -w.moment.z),
+    }
+}
+
+#[test]
+fn tail_first_flow_is_the_mirror_image_of_nose_first_flow() {
+    // Regression for reverse flow: the crossflow construction (eps0), the fins' quarter chord and
+    // their downwash assumed the nose leads, so at u < 0 the hull force pushed along the crossflow.
+    // Mirror symmetry x -> -x: the vehicle in flow from the tail must see exactly what its mirror
+    // image sees in flow from the nose, with v_air -> (-u, v, w), omega -> (p, -q, -r), forces
+    // -> (-Fx, Fy, Fz), moments -> (Mx, -My, -Mz). Checked on the Skyship-500 (an asymmetric profile,
+    // swept tapered X-tail fins). Tolerance 1e-9 relative: the same sums in another order.
+    let m = common::skyship();
+    let mm = Model::new(&mirrored_spec(&common::skyship_spec())).unwrap();
+    for (v, w) in [
+        ([-10.0, 0.0, 1.5], [0.0, 0.0, 0.0]),
+        ([-12.0, -2.0, 0.7], [0.0, 0.0, 0.0]),
+        ([-8.0, 1.0, 3.0], [0.02, -0.03, 0.04]),
+        ([-3.0, 0.0, 9.0], [0.0, 0.0, 0.0]),
+    ] {
+        let rev = aero_terms(&m, v, w);
+        let fwd = aero_terms(&mm, [-v[0], v[1], v[2]], [w[0], -w[1], -w[2]]);
+        for (name, (a, b)) in ["hull_viscous", "fin_normal", "fin_downwash_on_hull"]
+            .iter()
+            .zip(rev.iter().zip(fwd.iter()))
+        {
+            let b = mirror_wrench(b);
+            let scale = b.force.norm() + b.moment.norm() / 10.0 + 1e-9;
+            assert!(
+                (a.force - b.force).norm() + (a.moment - b.moment).norm() / 10.0 < 1e-9 * scale,
+                "{name} at v = {v:?}, w = {w:?}: {a:?} vs mirrored {b:?}"
+            );
+            assert!(b.force.norm() > 0.0, "{name} is exercised");
+        }
+    }
+}
+
+#[test]
+fn reverse_flow_on_a_fore_aft_symmetric_hull_gives_mirrored_forces() {
+    // The case: ellipsoid 20 x 5 m at 10 m/s. F_z(180 - alpha) = F_z(alpha) and
+    // M_y(180 - alpha) = -M_y(alpha) by symmetry; at alpha = 5 deg, F_z = -57.2 N (crossflow
+    // pushes against the crossflow), so at 175 deg too.
+    let m = common::ellipsoid();
+    for deg in [5.0_f64, 30.0, 60.0, 85.0] {
+        let a = deg.to_radians();
+        let b = (180.0 - deg).to_radians();
+        let fa = m
+            .crossflow
+            .eval(1.225, &air([10.0 * a.cos(), 0.0, 10.0 * a.sin()], [0.0; 3]));
+        let fb = m
+            .crossflow
+            .eval(1.225, &air([10.0 * b.cos(), 0.0, 10.0 * b.sin()], [0.0; 3]));
+        assert!(
+            fa.force.z < 0.0 && fb.force.z < 0.0,
+            "{deg}: against the crossflow"
+        );
+        assert!(
+            (fa.force.z - fb.force.z).abs() < 1e-9 * fa.force.z.abs(),
+            "{deg}"
+        );
+        assert!(
+            (fa.moment.y + fb.moment.y).abs() < 1e-9 * fa.moment.y.abs(),
+            "{deg}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------- Static coefficients
+
+#[test]
+fn bare_hull_aero_does_not_leak_fin_added_mass() {
+    // Regression: the bare-hull C_m used the total M_A, so the fins' added mass leaked into the
+    // hull's Munk moment. The bare-hull columns must equal those of the same vehicle with its fins
+    // removed, exactly, and the bare-hull C_m must be the closed form: Munk (k2 - k1) rho V u w
+    // plus the crossflow part, with nothing of the fins.
+    use airship_core::aero::Configuration;
+    for coupling in [
+        airship_core::vehicle::FinAddedMassCoupling::Paper,
+        airship_core::vehicle::FinAddedMassCoupling::MassMatrixOnly,
+    ] {
+        let mut s = common::skyship_spec();
+        s.aerodynamics.fin_added_mass_coupling = coupling;
+        let with = Model::new(&s).unwrap();
+        s.fins.clear();
+        let bare = Model::new(&s).unwrap();
+        for deg in [0.0_f64, 5.0, 10.0, 20.0] {
+            let a = deg.to_radians();
+            let h = with.static_coefficients(12.86, a, Configuration::BareHull);
+            let b = bare.static_coefficients(12.86, a, Configuration::BareHull);
+            let bf = bare.static_coefficients(12.86, a, Configuration::HullWithFins);
+            assert_eq!(h, b, "{deg} deg");
+            assert!((b.0 - bf.0).abs() < 1e-12 && (b.1 - bf.1).abs() < 1e-12);
+        }
+        let a = 5.0_f64.to_radians();
+        let (u, w) = (12.86 * a.cos(), 12.86 * a.sin());
+        let ma = &bare.added_mass_hull;
+        let munk = (ma[(2, 2)] - ma[(0, 0)]) * u * w;
+        let cf = bare.crossflow.eval(1.225, &air([u, 0.0, w], [0.0; 3]));
+        let q = 0.5 * 1.225 * 12.86 * 12.86;
+        let want =
+            (munk + cf.moment.y) / (q * bare.reference_area_m2() * bare.reference_length_m());
+        let got = with
+            .static_coefficients(12.86, a, Configuration::BareHull)
+            .1;
+        assert!((got - want).abs() < 1e-12 * want.abs(), "{got} vs {want}");
+    }
+}
+
+#[test]
+fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
+    // "paper": M_A = M_AH + M_AF in the Kirchhoff coupling; "mass_matrix_only": M_AH there. The
+    // mass matrix M + M_A is the same; the coupling differs by exactly the coupling of M_AF alone,
+    // whose steady pitch part is the fins' Munk couple (m_F33 - m_F11) u w (Eq. 6).
+    let mut s = common::skyship_spec();
+    s.aerodynamics.fin_added_mass_coupling = airship_core::vehicle::FinAddedMassCoupling::Paper;
+    let paper = Model::new(&s).unwrap();
+    s.aerodynamics.fin_added_mass_coupling =
+        airship_core::vehicle::FinAddedMassCoupling::MassMatrixOnly;
+    let alt = Model::new(&s).unwrap();
+    assert_eq!(paper.total_mass_inverse, alt.total_mass_inverse);
+    assert_eq!(paper.coupling_added_mass, paper.added_mass);
+    assert_eq!(alt.coupling_added_mass, alt.added_mass_hull);
+    let a = air([12.0, -1.0, 1.5], [0.01, -0.02, 0.03]);
+    let cp = added_mass::coupling(&paper.coupling_blocks, &a);
+    let ca = added_mass::coupling(&alt.coupling_blocks, &a);
+    let cf = added_mass::coupling(&Blocks::of(&paper.added_mass_fins), &a);
+    let d = cp - ca - cf;
+    assert!(d.force.norm() + d.moment.norm() < 1e-9 * (cp.force.norm() + cp.moment.norm()));
+    // Through the whole evaluation (summed and itemised paths): the same difference.
+    let st = State {
+        velocity_m_s: a.v_air,
+        omega_rad_s: a.omega,
+        ..State::rest()
+    };
+    let dw =
+        paper.total_wrench(&st, &Inputs::default()) - alt.total_wrench(&st, &Inputs::default());
+    assert!((dw.moment - cf.moment).norm() < 1e-9 * cf.moment.norm());
+    let steady = added_mass::coupling(
+        &Blocks::of(&paper.added_mass_fins),
+        &air([12.0, 0.0, 1.5], [0.0; 3]),
+    );
+    let f = &paper.added_mass_fins;
+    assert!(
+        (steady.moment.y - (f[(2, 2)] - f[(0, 0)]) * 12.0 * 1.5).abs()
+            < 1e-9 * steady.moment.y.abs()
+    );
 }

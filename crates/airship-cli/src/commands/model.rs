@@ -2,8 +2,8 @@
 
 use crate::input::InputError;
 use crate::output::{emit, matrix_json, matrix_text};
+use airship_core::aero::Configuration;
 use airship_core::{Inputs, Model, State, VehicleSpec, Wrench};
-use nalgebra::Vector3;
 use serde_json::{json, Value};
 
 pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), InputError> {
@@ -50,7 +50,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             "volume_m3": m.hull.volume_m3,
             "cv_from_nose_m": m.hull.cv_from_nose_m,
             "eps1_m": m.hull.eps1_m,
-            "eps0_m": m.crossflow.eps0_m,
+            "eps0_m": m.crossflow.eps0_m(),
             "lamb_k1": m.lamb.k1, "lamb_k2": m.lamb.k2, "lamb_k_prime": m.lamb.k_prime,
         },
         "mass": {
@@ -79,7 +79,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         let mut s = format!("{} — {}\n", spec.name, spec.description);
         s += &format!(
             "hull     length {:.3} m, max diameter {:.3} m, L/D {:.3}\n         volume {:.2} m^3, CV {:.3} m from the nose, eps1 {:.2} m, eps0 {:.2} m\n",
-            m.hull.length_m, m.hull.max_diameter_m, m.hull.fineness(), m.hull.volume_m3, m.hull.cv_from_nose_m, m.hull.eps1_m, m.crossflow.eps0_m
+            m.hull.length_m, m.hull.max_diameter_m, m.hull.fineness(), m.hull.volume_m3, m.hull.cv_from_nose_m, m.hull.eps1_m, m.crossflow.eps0_m()
         );
         s += &format!(
             "         Lamb k1 {:.4}, k2 {:.4}, k' {:.4}; crossflow eta {:.4}\n",
@@ -154,14 +154,7 @@ fn wrench_json(w: &Wrench) -> Value {
     json!({"force_n": w.force.as_slice(), "moment_n_m": w.moment.as_slice()})
 }
 
-/// Air-relative body velocity for speed, alpha, beta (rad).
-pub fn velocity(speed: f64, alpha: f64, beta: f64) -> Vector3<f64> {
-    Vector3::new(
-        speed * alpha.cos() * beta.cos(),
-        speed * beta.sin(),
-        speed * alpha.sin() * beta.cos(),
-    )
-}
+pub use airship_core::aero::air_velocity as velocity;
 
 pub fn forces(
     m: &Model,
@@ -219,26 +212,14 @@ pub fn forces(
 }
 
 /// C_N (positive for a force opposing +w, i.e. "up" at positive alpha) and C_m (nose-up positive)
-/// on volume^(2/3) and volume^(1/3), about the CV.
+/// on volume^(2/3) and volume^(1/3), about the CV; the bare hull's are independent of the fins.
 pub fn aero_coefficients(m: &Model, speed: f64, alpha: f64, with_fins: bool) -> (f64, f64) {
-    let s = State {
-        velocity_m_s: velocity(speed, alpha, 0.0) + m.wind_ned,
-        ..State::rest()
+    let c = if with_fins {
+        Configuration::HullWithFins
+    } else {
+        Configuration::BareHull
     };
-    let t = m.terms(&s, &Inputs::default());
-    let mut w = t.added_mass_coupling + t.hull_viscous;
-    if with_fins {
-        w += t.fin_normal + t.fin_downwash_on_hull;
-    }
-    let q = 0.5 * m.rho * speed * speed;
-    let a = m.reference_area_m2();
-    if q == 0.0 {
-        return (0.0, 0.0);
-    }
-    (
-        -w.force.z / (q * a),
-        w.moment.y / (q * a * m.reference_length_m()),
-    )
+    m.static_coefficients(speed, alpha, c)
 }
 
 pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<(), InputError> {

@@ -43,6 +43,11 @@ pub fn section_roll_per_fin(rho: f64, r: f64, b: f64) -> f64 {
 /// strip of each fin adds eta_f m a a^T with a = d(v_n)/d(u v w p q r) = [0, n_y, n_z, 0, -n_z x,
 /// n_y x], which reproduces m_F22, m_F33, m_F35 = -int m x, m_F26 = -m_F35, m_F55, m_F66 of Eq. (10)
 /// for a cruciform; the roll term adds eta_f int m44 to m_F44.
+///
+/// Written as a = n_y P + n_z Q with P = [0, 1, 0, 0, 0, x] (lateral) and Q = [0, 0, 1, 0, -x, 0]
+/// (longitudinal), so a fin adds n_y^2 int PP^T + n_z^2 int QQ^T + n_y n_z int (PQ^T + QP^T): the
+/// cross (lateral-longitudinal) part of mirrored fins then cancels exactly, not to rounding, and a
+/// tail symmetric about the x-z plane gives an exactly decoupled matrix (Eq. 31's block structure).
 pub fn fin_matrix(
     fins: &[FinGeometry],
     hull: &Hull,
@@ -55,17 +60,39 @@ pub fn fin_matrix(
             let (b, c) = fin.added_mass_plate();
             factors::fin_added_mass_efficiency(b, c)
         });
-        let n = fin.normal;
+        // int m, int m x, int m x^2 of the transverse section, and int m44.
+        let (mut i0, mut i1, mut i2, mut roll) = (0.0, 0.0, 0.0, 0.0);
         for (station, w) in quad::points(fin.station_start_m, fin.station_end_m, 200) {
             let Some(b) = fin.local_semispan(station) else {
                 continue;
             };
             let r = fin.s_root_m;
             let x = hull.x_of(station);
-            let a = Vector6::new(0.0, n.y, n.z, 0.0, -n.z * x, n.y * x);
-            m += (eta * w * section_transverse_per_fin(rho, r, b)) * a * a.transpose();
-            m[(3, 3)] += eta * w * section_roll_per_fin(rho, r, b);
+            let k = eta * w * section_transverse_per_fin(rho, r, b);
+            i0 += k;
+            i1 += k * x;
+            i2 += k * x * x;
+            roll += eta * w * section_roll_per_fin(rho, r, b);
         }
+        let (ny, nz) = (fin.normal.y, fin.normal.z);
+        let (yy, zz, yz) = (ny * ny, nz * nz, ny * nz);
+        let mut f = Matrix6::zeros();
+        // n_y^2 PP^T (v, r) and n_z^2 QQ^T (w, q).
+        f[(1, 1)] = yy * i0;
+        f[(1, 5)] = yy * i1;
+        f[(5, 1)] = yy * i1;
+        f[(5, 5)] = yy * i2;
+        f[(2, 2)] = zz * i0;
+        f[(2, 4)] = -zz * i1;
+        f[(4, 2)] = -zz * i1;
+        f[(4, 4)] = zz * i2;
+        // n_y n_z (PQ^T + QP^T): the lateral-longitudinal cross entries.
+        for (i, j, v) in [(1, 2, i0), (1, 4, -i1), (5, 2, i1), (5, 4, -i2)] {
+            f[(i, j)] += yz * v;
+            f[(j, i)] += yz * v;
+        }
+        f[(3, 3)] = roll;
+        m += f;
     }
     m
 }

@@ -22,6 +22,8 @@ pub struct DownwashGeometry {
 }
 
 impl DownwashGeometry {
+    /// For a tail-leading geometry ([`FinGeometry::tail_leading`]) Eq. (21)'s derivative is taken
+    /// downstream, towards the nose, which flips the sign of both integrals.
     pub fn new(fin: &FinGeometry, hull: &Hull) -> Self {
         let (mut ih, mut ihx) = (0.0, 0.0);
         for (eps, w) in quad::points(0.0, hull.length_m, 120) {
@@ -31,9 +33,10 @@ impl DownwashGeometry {
             ih -= w * g * ds;
             ihx -= w * g * (ds * x - hull.area(eps));
         }
+        let dir = if fin.tail_leads { -1.0 } else { 1.0 };
         DownwashGeometry {
-            int_h_m2: ih,
-            int_hx_m3: ihx,
+            int_h_m2: dir * ih,
+            int_hx_m3: dir * ihx,
         }
     }
 

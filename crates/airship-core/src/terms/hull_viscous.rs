@@ -4,6 +4,10 @@
 //! of Eq. 6) is removed and a viscous crossflow force put in its place. q0 and gamma come from the
 //! local velocity (u_V, v_V, w_V) at eps0.
 //!
+//! When the tail leads (u < 0) the construction is mirrored: eps0 is measured from the tail on the
+//! hull turned end for end, and the crossflow acts on the part of the hull downstream of it, so a
+//! fore-aft symmetric hull gives F_z(180 - alpha) = F_z(alpha) and M_y(180 - alpha) = -M_y(alpha).
+//!
 //! The products the equations need are written without gamma or the direction cosines
 //! v_V/sqrt(v_V^2 + w_V^2), which are undefined at zero crossflow:
 //! q0 sin 2 gamma = rho u_V c and q0 sin^2 gamma = rho c^2 / 2, with c = sqrt(v_V^2 + w_V^2), so
@@ -16,18 +20,62 @@ use crate::hull::Hull;
 use crate::quad;
 use nalgebra::Vector3;
 
-/// Geometry-only parts of Eqs. (11) and (14).
+/// The stations and integrals of Eqs. (11) and (14) for one direction of the axial flow.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CrossflowGeometry {
+pub struct CrossflowStations {
     /// eps0 (m from the nose) and its body x.
     pub eps0_m: f64,
     pub x0_m: f64,
-    /// int_{eps0}^{L} dS/deps deps (m^2) and the same times x (m^3).
+    /// int dS/deps deps (m^2) and the same times x (m^3) over the part of the hull downstream of
+    /// eps0.
     pub int_ds: f64,
     pub int_ds_x: f64,
-    /// int_{eps0}^{L} 2R deps (m^2) and the same times x (m^3).
+    /// int 2R deps (m^2) and the same times x (m^3) over the same part.
     pub int_2r: f64,
     pub int_2r_x: f64,
+}
+
+impl CrossflowStations {
+    /// Hopkins' construction with the nose leading: eps0 = 0.378 L + 0.527 eps1, integrals from
+    /// eps0 to the tail.
+    fn nose_leading(hull: &Hull) -> Self {
+        let l = hull.length_m;
+        let eps0 = (0.378 * l + 0.527 * hull.eps1_m).min(l);
+        let n = 400;
+        CrossflowStations {
+            eps0_m: eps0,
+            x0_m: hull.x_of(eps0),
+            int_ds: hull.area(l) - hull.area(eps0),
+            int_ds_x: quad::integrate(eps0, l, n, |e| hull.area_slope(e) * hull.x_of(e)),
+            int_2r: quad::integrate(eps0, l, n, |e| 2.0 * hull.radius(e)),
+            int_2r_x: quad::integrate(eps0, l, n, |e| 2.0 * hull.radius(e) * hull.x_of(e)),
+        }
+    }
+
+    /// The same construction with the tail leading (u < 0), built on the hull mirrored end for end
+    /// (its eps1 and eps0 measured from the tail) and mapped back to this hull's frame. Under the
+    /// mirror x -> -x and dS/deps -> -dS/deps, so per unit length the loading keeps its form and only
+    /// the region changes: int dS/deps -> -int', int dS/deps x -> int', int 2R -> int', int 2R x -> -int'.
+    fn tail_leading(mirrored: &Hull) -> Self {
+        let m = Self::nose_leading(mirrored);
+        CrossflowStations {
+            eps0_m: mirrored.length_m - m.eps0_m,
+            x0_m: -m.x0_m,
+            int_ds: -m.int_ds,
+            int_ds_x: m.int_ds_x,
+            int_2r: m.int_2r,
+            int_2r_x: -m.int_2r_x,
+        }
+    }
+}
+
+/// Geometry-only parts of Eqs. (11) and (14), for both directions of the axial flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossflowGeometry {
+    /// The nose-leading construction (u >= 0), the paper's.
+    pub forward: CrossflowStations,
+    /// The tail-leading construction (u < 0): the mirror image of the paper's.
+    pub reverse: CrossflowStations,
     /// k2 - k1 (Lamb), eta and C_DC.
     pub k2_minus_k1: f64,
     pub eta: f64,
@@ -35,21 +83,20 @@ pub struct CrossflowGeometry {
 }
 
 impl CrossflowGeometry {
-    pub fn new(hull: &Hull, lamb: &LambFactors, eta: f64, cdc: f64) -> Self {
-        let l = hull.length_m;
-        let eps0 = (0.378 * l + 0.527 * hull.eps1_m).min(l);
-        let n = 400;
+    /// `mirrored` is the same hull turned end for end ([`Hull::mirrored`]).
+    pub fn new(hull: &Hull, mirrored: &Hull, lamb: &LambFactors, eta: f64, cdc: f64) -> Self {
         CrossflowGeometry {
-            eps0_m: eps0,
-            x0_m: hull.x_of(eps0),
-            int_ds: hull.area(l) - hull.area(eps0),
-            int_ds_x: quad::integrate(eps0, l, n, |e| hull.area_slope(e) * hull.x_of(e)),
-            int_2r: quad::integrate(eps0, l, n, |e| 2.0 * hull.radius(e)),
-            int_2r_x: quad::integrate(eps0, l, n, |e| 2.0 * hull.radius(e) * hull.x_of(e)),
+            forward: CrossflowStations::nose_leading(hull),
+            reverse: CrossflowStations::tail_leading(mirrored),
             k2_minus_k1: lamb.k2 - lamb.k1,
             eta,
             cdc,
         }
+    }
+
+    /// eps0 of the paper's (nose-leading) construction, m from the nose.
+    pub fn eps0_m(&self) -> f64 {
+        self.forward.eps0_m
     }
 
     /// The full term (both parts of Eq. 11 and Eq. 14).
@@ -59,23 +106,30 @@ impl CrossflowGeometry {
         a + b
     }
 
-    /// (potential-flow removal, viscous crossflow) parts, separately.
+    /// (potential-flow removal, viscous crossflow) parts, separately. The axial velocity is the
+    /// same at every point of the centreline, so its sign picks the construction; at u = 0 (pure
+    /// crossflow) the paper's is used.
     #[inline]
     pub fn parts(&self, rho: f64, air: &AirMotion) -> (Wrench, Wrench) {
-        let vl = air.at(&Vector3::new(self.x0_m, 0.0, 0.0));
+        let st = if air.v_air.x < 0.0 {
+            &self.reverse
+        } else {
+            &self.forward
+        };
+        let vl = air.at(&Vector3::new(st.x0_m, 0.0, 0.0));
         let (u, v, w) = (vl.x, vl.y, vl.z);
         let c = (v * v + w * w).sqrt();
         // First term of Eq. (11)/(14) over c, and second term over c.
-        let pot_f = -rho * u * self.k2_minus_k1 * self.int_ds;
-        let pot_m = -rho * u * self.k2_minus_k1 * self.int_ds_x;
+        let pot_f = -rho * u * self.k2_minus_k1 * st.int_ds;
+        let pot_m = -rho * u * self.k2_minus_k1 * st.int_ds_x;
         let visc = 0.5 * rho * c * self.eta * self.cdc;
         let potential = Wrench {
             force: Vector3::new(0.0, -pot_f * v, -pot_f * w),
             moment: Vector3::new(0.0, pot_m * w, -pot_m * v),
         };
         let viscous = Wrench {
-            force: Vector3::new(0.0, -visc * self.int_2r * v, -visc * self.int_2r * w),
-            moment: Vector3::new(0.0, visc * self.int_2r_x * w, -visc * self.int_2r_x * v),
+            force: Vector3::new(0.0, -visc * st.int_2r * v, -visc * st.int_2r * w),
+            moment: Vector3::new(0.0, visc * st.int_2r_x * w, -visc * st.int_2r_x * v),
         };
         (potential, viscous)
     }

@@ -74,6 +74,17 @@ impl std::ops::Add for Wrench {
     }
 }
 
+impl std::ops::Sub for Wrench {
+    type Output = Wrench;
+    #[inline]
+    fn sub(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force - o.force,
+            moment: self.moment - o.moment,
+        }
+    }
+}
+
 impl std::ops::Mul<f64> for Wrench {
     type Output = Wrench;
     #[inline]
