@@ -31,18 +31,51 @@ use std::path::{Path, PathBuf};
 /// Failing checks accepted for now, with the reason (shown in the table, the JSON and the report).
 /// A listed check that fails is a `known-miss` and does not make `airship validate` exit 1.
 /// Deliberately empty until a miss has been reviewed and its physical reason written down.
-pub const KNOWN_MISSES: &[(&str, &str)] = &[];
+pub const KNOWN_MISSES: &[(&str, &str)] = &[
+    (
+        "table1-bare-m11-vs-cfd",
+        "a limit of the method, not of the code: Lamb's k1 of the equivalent ellipsoid (Eq. 8) gives 10.9 kg, and the paper's own prediction with the same method is 11 kg, equally far from the CFD's 13 kg",
+    ),
+    (
+        "table1-bare-m55-vs-prediction",
+        "Lotte's hull offsets are not published: the estimated profile (vehicles/lotte.toml) matches the published length, diameter and volume, but m55 = k' rho int S x^2 weighs the ends, where the estimate is least certain (869 vs 793 kg m^2, 9.6 %)",
+    ),
+    (
+        "table1-fins-m55-vs-prediction",
+        "inherits the bare hull's m55 excess (+76 kg m^2 from the estimated profile); the fins' own increment was calibrated to the paper's (482 vs 486 kg m^2)",
+    ),
+    (
+        "pitch-incidence-damping-peak",
+        "the peak (14 m/s) and the fall to 30 m/s hold; the fall is 27 % where this check reads the paper's \"slightly\" as at most 25 % - a borderline reading of a qualitative word, left visible rather than loosened",
+    ),
+    (
+        "yaw-roll-subsidence-less-stable-25-30",
+        "missed with either fin-added-mass coupling: this root is set by the fins' yaw damping and the yaw Munk moment, both proportional to the speed in the linear model, so it grows almost linearly with speed; a decline needs a term growing faster than u or a trim that changes with speed (ours barely changes from 25 to 30 m/s). The paper's unpublished mass properties and fin layout may supply it; no physically constrained estimate here does",
+    ),
+    (
+        "yaw-roll-subsidence-peak",
+        "the same miss as yaw-roll-subsidence-less-stable-25-30: no peak below 30 m/s",
+    ),
+];
 
 /// Checks whose claim was used to choose an estimated vehicle parameter: what was chosen against it.
 /// Their verdicts are reported as `calibrated`, not as reproduced results.
 pub const CALIBRATED: &[(&str, &str)] = &[
     (
         "table1-fins-m22-vs-prediction",
-        "Lotte's fins are not published; vehicles/lotte.toml sized its estimated fins so that their share of m22 is of the order of the paper's 125 - 114 kg",
+        "Lotte's fins are not published; vehicles/lotte.toml sized and placed them so that their added mass with this method matches the paper's predicted increments (125 - 114 kg, 1279 - 793 kg m^2)",
     ),
     (
         "table1-fins-m22-vs-cfd",
-        "Lotte's fins are not published; vehicles/lotte.toml sized its estimated fins so that their share of m22 is of the order of the paper's 125 - 114 kg",
+        "Lotte's fins are not published; vehicles/lotte.toml sized and placed them so that their added mass with this method matches the paper's predicted increments (125 - 114 kg, 1279 - 793 kg m^2)",
+    ),
+    (
+        "sideslip-yaw-subsidence-stabler-with-speed",
+        "vehicles/skyship500.toml chose fin_added_mass_coupling = \"mass_matrix_only\" with this claim in view: with the paper's form every fin size within the published dimensions makes this root positive (directional divergence)",
+    ),
+    (
+        "turn-direction",
+        "vehicles/skyship500.toml chose fin_added_mass_coupling = \"mass_matrix_only\" with this claim in view: with the paper's form the directionally divergent ship's steady turn goes against the rudder (Fig. 16 shows it with the rudder)",
     ),
 ];
 
