@@ -17,7 +17,7 @@ fn vehicle_json_has_the_promised_keys() {
     let v = json(&["vehicle", "--json"]);
     assert_eq!(v["hull"]["length_m"], 52.0);
     assert_eq!(v["hull"]["max_diameter_m"], 14.0);
-    // Published volume 5,150 m^3 (shared/data/vehicles.md); the estimated profile was fitted to it.
+    // Published volume 5,150 m^3 (airshipsonline.com Skyship 500 page); the estimated profile was fitted to it.
     assert!((v["hull"]["volume_m3"].as_f64().unwrap() - 5150.0).abs() < 5.0);
     assert!(v["hull"]["cv_from_nose_m"].as_f64().unwrap() > 20.0);
     assert_eq!(v["mass"]["total_kg"], 6309.0);

@@ -161,14 +161,18 @@ fn a_bad_output_directory_is_a_user_error() {
 
 #[test]
 fn readme_lists_every_check() {
-    // The README's Validation section is checked against the command: the same ids, in order.
+    // The README's Validation table is checked against the command: the same ids, in order, with
+    // the same basis and verdict (regenerate it with tests/readme_validation_table.py).
     let dir = tempfile::tempdir().unwrap();
     let (_, v) = validate_json(dir.path(), &[]);
-    let ids: Vec<String> = v["checks"]
+    let want: Vec<(String, String, String)> = v["checks"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|c| c["id"].as_str().unwrap().to_string())
+        .map(|c| {
+            let s = |k: &str| c[k].as_str().unwrap().to_string();
+            (s("id"), s("basis"), s("verdict"))
+        })
         .collect();
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
@@ -177,13 +181,21 @@ fn readme_lists_every_check() {
         .nth(1)
         .expect("README has a Validation section");
     let section = section.split("\n## ").next().unwrap();
-    let listed: Vec<String> = section
+    let listed: Vec<(String, String, String)> = section
         .lines()
         .filter_map(|l| l.strip_prefix("| `"))
-        .filter_map(|l| l.split('`').next())
-        .map(str::to_string)
+        .map(|l| {
+            let id = l.split('`').next().unwrap().to_string();
+            let mut cells = l.trim_end().trim_end_matches('|').rsplitn(3, '|');
+            let verdict = cells.next().unwrap().trim().to_string();
+            let basis = cells.next().unwrap().trim().to_string();
+            (id, basis, verdict)
+        })
         .collect();
-    assert_eq!(listed, ids, "README Validation table vs `airship validate`");
+    assert_eq!(
+        listed, want,
+        "README Validation table vs `airship validate`"
+    );
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Empirical and closed-form factors used by the force terms.
 //!
 //! Every curve of the paper (Figs. 2, 4, 5, 6, 10, 11) is here, each with its source. The digitised
-//! tables live in `data/*.csv` (copied from the project's shared data, sources in each file's header)
+//! tables live in `data/*.csv` (each with its published source in its header)
 //! and are compiled into the library. Lamb's factors (Fig. 2) use their closed form.
 //!
 //! All lookups here are geometry-only and run once when a model is built, except

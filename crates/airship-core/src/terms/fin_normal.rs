@@ -5,7 +5,7 @@
 //! chord, with v_n the component along the fin normal n. We use atan2(v_n, |u_F|) so the fin also
 //! opposes its normal motion in reverse flow and at hover, and clamp |alpha_F| to the stall angle as
 //! the paper does. The force is F_NF n with F_NF = -q0 (C_La/C_la) alpha_F int_0: the minus sign makes
-//! the fin push against its own normal velocity through the air (docs/model.md, NOTES.md).
+//! the fin push against its own normal velocity through the air (docs/model.md).
 //! q0 = rho (u_F^2 + v_n^2) / 2 (the spanwise component v_t does not load a section).
 
 use super::{AirMotion, Wrench};
