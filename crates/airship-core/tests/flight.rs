@@ -5,6 +5,7 @@ use airship_core::sim::{self, InputPlan, Integrator, Shape, Signal, SpeedHold};
 use airship_core::trim::{self, TrimRequest};
 use airship_core::{Model, State};
 use nalgebra::{UnitQuaternion, Vector3};
+use std::f64::consts::PI;
 
 fn neutral(mut s: airship_core::VehicleSpec) -> Model {
     let v = Model::new(&s).unwrap().hull.volume_m3;
@@ -39,10 +40,21 @@ fn pitch_pendulum_period_matches_the_mass_matrix_closed_form() {
     // (M + M_A) xdot = -K x with the only stiffness K_theta = m g z_g. Surge and heave (coupled to
     // pitch by m z_g and the fins' m35) are free, so the effective inertia is 1 / [(M + M_A)^-1]_qq
     // and T = 2 pi sqrt(I_eff / (m g z_g)).
+    // The rigid-body part by hand from vehicles/skyship500.toml (not from the model): CG 5.18 m
+    // below the CV, I_yy = 850,900 kg m^2 about the CG, so I_yy,CV = I_yy + m z_g^2 (parallel axes)
+    // and M[u][q] = m z_g (Eq. 2); the added mass M_A is the model's (pinned by the added-mass tests).
     let m = neutral(common::skyship_spec());
-    let zg = m.cg_m.z;
-    let i_eff = 1.0 / m.total_mass_inverse[(4, 4)];
-    let period = 2.0 * std::f64::consts::PI * (i_eff / (m.mass_kg * m.g * zg)).sqrt();
+    let (mass, zg) = (m.mass_kg, 5.18);
+    let a = &m.added_mass;
+    let ix = [0usize, 2, 4];
+    let mut lon = nalgebra::Matrix3::from_fn(|r, c| a[(ix[r], ix[c])]);
+    lon[(0, 0)] += mass;
+    lon[(1, 1)] += mass;
+    lon[(2, 2)] += 850900.0 + mass * zg * zg;
+    lon[(0, 2)] += mass * zg;
+    lon[(2, 0)] += mass * zg;
+    let i_eff = 1.0 / lon.try_inverse().unwrap()[(2, 2)];
+    let period = 2.0 * std::f64::consts::PI * (i_eff / (mass * 9.80665 * zg)).sqrt();
     let theta0 = 1.0_f64.to_radians();
     let s0 = State {
         attitude: UnitQuaternion::from_euler_angles(0.0, theta0, 0.0),
@@ -84,15 +96,23 @@ fn vacuum() -> Model {
     Model::new(&s).unwrap()
 }
 
-fn energy_momentum(m: &Model, s: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
+/// Kinetic energy, linear and angular momentum (NED, about the NED origin) from the vacuum
+/// vehicle's numbers by hand, not from the model: mass 6,309 kg, CG r_g = (0.4, -0.2, 3.0) m from
+/// the CV, inertia about the CG from vehicles/skyship500.toml with I_xz = -20,000 kg m^2
+/// (J_xz = -I_xz). Koenig: T = m |v_G|^2 / 2 + w.J_G w / 2 with v_G = v + w x r_g; p = m v_G;
+/// h_CV = J_G w + r_g x p.
+fn energy_momentum(_m: &Model, s: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
     let v = s.velocity_m_s;
     let w = s.omega_rad_s;
-    let mut vv = nalgebra::Vector6::zeros();
-    vv.fixed_rows_mut::<3>(0).copy_from(&v);
-    vv.fixed_rows_mut::<3>(3).copy_from(&w);
-    let ke = 0.5 * (vv.transpose() * m.mass_matrix * vv)[0];
-    let p_body = m.mass_kg * (v + w.cross(&m.cg_m));
-    let h_cv = m.inertia_cv * w + m.mass_kg * m.cg_m.cross(&v);
+    let mass = 6309.0;
+    let rg = Vector3::new(0.4, -0.2, 3.0);
+    let jg = nalgebra::Matrix3::new(
+        275201.0, 0.0, 20000.0, 0.0, 850900.0, 0.0, 20000.0, 0.0, 649699.0,
+    );
+    let vg = v + w.cross(&rg);
+    let ke = 0.5 * mass * vg.norm_squared() + 0.5 * w.dot(&(jg * w));
+    let p_body = mass * vg;
+    let h_cv = jg * w + rg.cross(&p_body);
     let p = s.attitude.transform_vector(&p_body);
     let l = s.position_ned_m.cross(&p) + s.attitude.transform_vector(&h_cv);
     (ke, p, l)
@@ -236,9 +256,21 @@ fn trim_fails_clearly_when_the_controls_cannot_hold_the_ship() {
     s.thrusters.clear();
     let m = Model::new(&s).unwrap();
     let e = trim::trim(&m, &TrimRequest::level(&m, 0.0)).unwrap_err();
+    // Regression (the old check accepted any equation: the message always says "equation" and
+    // "does not close"). The heaviness is vertical whatever the attitude; the trim can only tilt
+    // it, and the residual is smallest along the heave axis, whose effective mass m + m33 is the
+    // largest, so the normal-force equation is the one left open, by 500 g / (m + m33) over g.
+    assert_eq!(e.equation, "normal force (wdot)", "{e}");
     assert!(
-        e.to_string().contains("does not close") && e.residual > 1e-3,
+        e.to_string()
+            .contains("the normal force (wdot) equation does not close"),
         "{e}"
+    );
+    let want = 500.0 / (m.mass_kg + m.added_mass[(2, 2)]);
+    assert!(
+        (e.residual - want).abs() < 0.02 * want,
+        "{} vs {want}",
+        e.residual
     );
     let mut req = TrimRequest::level(&m, 0.0);
     req.free = vec![
@@ -311,9 +343,44 @@ fn speed_hold_returns_to_the_target_speed() {
     )
     .unwrap();
     let v = (last.velocity_m_s - m.wind_body(&last)).norm();
-    // A proportional hold leaves an offset: extra turn drag D over the gain (a few kN / 3000 N/(m/s)).
-    assert!((v - 12.86).abs() < 1.5, "airspeed {v}");
     assert!(last.omega_rad_s.z < -0.05, "turning left");
+    // The proportional law's exact steady state (replaces a +-1.5 m/s band). The flight settles
+    // into a steady helix (derivative < 1e-6): the elevator stays at its level trim, so the
+    // flight path is free to tilt. The trim, solved independently at the settled airspeed v and
+    // flight-path angle with the flown elevator and rudder, gives the thrust that holds it; the law
+    // commands T0 + K (target - v), and the two must agree. Tolerance 1e-3 N of the ~1.2 kN offset
+    // (the trim closes to 1e-10 g (m + m_A) ~ 1e-5 N; the flight has settled to ~1e-8 m/s^2).
+    let d = m.derivative(&last, &plan.at(&m, 200.0, &last));
+    assert!(d.velocity.norm() + d.omega.norm() < 1e-6, "settled: {d:?}");
+    let ned = last
+        .attitude
+        .transform_vector(&(last.velocity_m_s - m.wind_body(&last)));
+    let gamma = (-ned.z / v).asin();
+    let req = TrimRequest {
+        speed_m_s: v,
+        climb_rad: gamma,
+        turn_rate_rad_s: last.omega_rad_s.z,
+        inputs: airship_core::Inputs {
+            rudder_rad: tr.inputs.rudder_rad + 0.1,
+            ..tr.inputs
+        },
+        free: vec![
+            trim::TrimVar::Alpha,
+            trim::TrimVar::Beta,
+            trim::TrimVar::Theta,
+            trim::TrimVar::Phi,
+            trim::TrimVar::Thrust,
+            trim::TrimVar::TurnRate,
+        ],
+    };
+    let helix = trim::trim(&m, &req).unwrap();
+    let thrust_cmd = tr.inputs.thrust_n + 3000.0 * (12.86 - v);
+    assert!(
+        (helix.inputs.thrust_n - thrust_cmd).abs() < 1e-3,
+        "the settled helix needs {} N at {v} m/s, the hold commands {thrust_cmd} N",
+        helix.inputs.thrust_n
+    );
+    assert!((v - 12.86).abs() > 0.1, "the offset is real: {v}");
 }
 
 #[test]
@@ -349,6 +416,91 @@ fn schedules_and_signals_shape_the_inputs() {
         (s.value(2.5) - 2.0).abs() < 1e-12,
         "quarter period of 0.1 Hz"
     );
+}
+
+#[test]
+fn ramp_chirp_and_multi_column_schedules_have_their_shapes() {
+    // Ramp: 0 before the start, linear to the value at the end, held after.
+    let r = Shape::Ramp {
+        start_s: 2.0,
+        end_s: 6.0,
+        value: 0.4,
+    };
+    for (t, want) in [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (3.0, 0.1),
+        (4.0, 0.2),
+        (6.0, 0.4),
+        (9.0, 0.4),
+    ] {
+        assert!(
+            (r.value(t) - want).abs() < 1e-15,
+            "ramp at {t}: {}",
+            r.value(t)
+        );
+    }
+    // Linear chirp f0 -> f1 over T: the phase is 2 pi (f0 tau + (f1 - f0) tau^2 / (2 T)), so the
+    // n-th zero is at tau_n = (-f0 + sqrt(f0^2 + k n)) / k (k = (f1 - f0)/T) and the crests lie
+    // half-way in phase; near the end the crests are 1/f1 apart. 0.2 -> 2 Hz over 10 s.
+    let (f0, f1, big_t, amp) = (0.2, 2.0, 10.0, 1.5);
+    let c = Shape::SineSweep {
+        start_s: 1.0,
+        end_s: 1.0 + big_t,
+        f0_hz: f0,
+        f1_hz: f1,
+        amplitude: amp,
+    };
+    let k = (f1 - f0) / big_t;
+    let at_phase = |cycles: f64| (-f0 + (f0 * f0 + 2.0 * k * cycles).sqrt()) / k;
+    let mut n = 1.0;
+    while at_phase(n / 2.0) < big_t {
+        let tz = at_phase(n / 2.0);
+        assert!(c.value(1.0 + tz).abs() < 1e-9, "zero {n} at {tz}");
+        let tc = at_phase(n / 2.0 - 0.25);
+        assert!(
+            (c.value(1.0 + tc).abs() - amp).abs() < 1e-9,
+            "crest at {tc}"
+        );
+        n += 1.0;
+    }
+    assert!(n > 20.0, "about (f0 + f1) T = 22 half-cycles: {n}");
+    // The last whole cycle, between tau_a and tau_b: for a linear chirp exactly
+    // (tau_b - tau_a) (f0 + k (tau_a + tau_b)/2) = 1, here with a mean frequency near f1.
+    let cycles = ((f0 + f1) / 2.0 * big_t).floor();
+    let (ta, tb) = (at_phase(cycles - 1.0), at_phase(cycles));
+    assert!(((tb - ta) * (f0 + k * (ta + tb) / 2.0) - 1.0).abs() < 1e-12);
+    assert!(f0 + k * (ta + tb) / 2.0 > 0.9 * f1);
+    for tau in [ta, 0.5 * (ta + tb), tb] {
+        let want = amp * (2.0 * PI * (f0 * tau + 0.5 * k * tau * tau)).sin();
+        assert!((c.value(1.0 + tau) - want).abs() < 1e-9);
+    }
+    assert_eq!((c.value(0.5), c.value(11.5)), (0.0, 0.0));
+    // A schedule with several columns interpolates each (and adds it to the base inputs).
+    let sch = sim::Schedule {
+        time_s: vec![0.0, 2.0, 4.0],
+        columns: vec![
+            (sim::Command::Elevator, vec![0.0, 0.2, 0.2]),
+            (sim::Command::Rudder, vec![0.1, -0.1, 0.3]),
+            (sim::Command::Thrust, vec![100.0, 300.0, 0.0]),
+        ],
+    };
+    let plan = InputPlan {
+        base: airship_core::Inputs {
+            thrust_n: 50.0,
+            ..Default::default()
+        },
+        schedule: Some(sch),
+        ..Default::default()
+    };
+    let m = common::ellipsoid();
+    let u = plan.at(&m, 3.0, &State::rest());
+    assert!((u.elevator_rad - 0.2).abs() < 1e-15);
+    assert!((u.rudder_rad - 0.1).abs() < 1e-15);
+    assert!((u.thrust_n - 200.0).abs() < 1e-12);
+    let u = plan.at(&m, 1.0, &State::rest());
+    assert!((u.elevator_rad - 0.1).abs() < 1e-15 && u.rudder_rad.abs() < 1e-15);
+    assert!((u.thrust_n - 250.0).abs() < 1e-12);
 }
 
 #[test]
@@ -482,4 +634,126 @@ fn integrators_see_exactly_the_planned_inputs() {
             assert!(n > 25);
         }
     }
+}
+
+#[test]
+fn steady_turn_trim_flown_for_100_s_stays_steady() {
+    // A steady turn (rudder 8 deg at 25 kt, turn rate solved) is an equilibrium of the body-axis
+    // equations: flown for 100 s with RK4 at 10 ms, the body velocities and rates must stay at the
+    // trim values (1e-4 m/s, 1e-6 rad/s), the bank angle too, and the heading must advance by
+    // r_turn x 100 s. Tolerances: the trim closes to 1e-10 (scaled), so a 1e-9 m/s^2 residual
+    // acceleration drifts ~1e-7 m/s in 100 s; 1e-4 leaves room for the slow modes' response to it.
+    let m = common::skyship();
+    let tr = trim::steady_turn_sweep(&m, 12.86, &[8f64.to_radians()])
+        .remove(0)
+        .unwrap();
+    let plan = InputPlan {
+        base: tr.inputs,
+        ..Default::default()
+    };
+    let (last, _) = sim::fly(
+        &m,
+        &tr.state,
+        &plan,
+        Integrator::Rk4 { step_s: 0.01 },
+        100.0,
+    )
+    .unwrap();
+    assert!(
+        (last.velocity_m_s - tr.state.velocity_m_s).norm() < 1e-4,
+        "{:?} vs {:?}",
+        last.velocity_m_s,
+        tr.state.velocity_m_s
+    );
+    assert!((last.omega_rad_s - tr.state.omega_rad_s).norm() < 1e-6);
+    let (phi, theta, psi) = last.euler();
+    assert!((phi - tr.phi_rad).abs() < 1e-5 && (theta - tr.theta_rad).abs() < 1e-5);
+    let turned = tr.turn_rate_rad_s * 100.0;
+    let d = (psi - turned + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+        - std::f64::consts::PI;
+    assert!(d.abs() < 1e-4, "heading {psi} vs {turned}");
+    assert!(tr.turn_rate_rad_s.abs() > 0.01, "a real turn");
+}
+
+#[test]
+fn climb_trim_flies_the_requested_flight_path() {
+    // --climb: the air-relative velocity climbs at gamma (3 deg at 25 kt: a 5 deg climb at 10 m/s
+    // needs more nose-up moment against the CG-below-CV pendulum than the elevator has, and the trim
+    // rightly fails there). With beta = phi = 0 the flight-path angle
+    // is theta - alpha, and the NED climb rate -d(down)/dt is V sin gamma; flown for 60 s the
+    // altitude gained is V sin(gamma) 60 s (1e-3 m: the trim's hold as above).
+    let m = common::skyship();
+    let gamma = 3f64.to_radians();
+    let mut req = TrimRequest::level(&m, 12.86);
+    req.climb_rad = gamma;
+    let r = trim::trim(&m, &req).unwrap();
+    assert!(r.max_residual() < 1e-8);
+    assert!((r.theta_rad - r.alpha_rad - gamma).abs() < 1e-9, "{r:?}");
+    assert!(r.beta_rad.abs() < 1e-9 && r.phi_rad.abs() < 1e-9);
+    let ned = r.state.attitude.transform_vector(&r.state.velocity_m_s);
+    assert!((-ned.z - 12.86 * gamma.sin()).abs() < 1e-9);
+    let plan = InputPlan {
+        base: r.inputs,
+        ..Default::default()
+    };
+    let (last, _) = sim::fly(&m, &r.state, &plan, Integrator::Rk4 { step_s: 0.01 }, 60.0).unwrap();
+    let climbed = -last.position_ned_m.z;
+    assert!(
+        (climbed - 60.0 * 12.86 * gamma.sin()).abs() < 1e-3,
+        "{climbed} m vs {}",
+        60.0 * 12.86 * gamma.sin()
+    );
+}
+
+/// A body spinning steadily about its principal x axis in vacuum: v = 0, w = (p, 0, 0) constant,
+/// and the quaternion obeys the linear ODE qdot = q (x) (0, w)/2, whose exact solution is
+/// q(t) = q0 (x) (cos(p t/2), sin(p t/2), 0, 0): x' = A x with eigenvalues +-i p/2.
+fn spin_error(p: f64, tol: f64, duration: f64) -> (f64, sim::SimStats) {
+    let mut s = common::skyship_spec();
+    s.environment.air_density_kg_m3 = 0.0;
+    s.environment.gravity_m_s2 = 0.0;
+    s.mass.cg_m = [0.0; 3];
+    let m = Model::new(&s).unwrap();
+    let q0 = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+    let s0 = State {
+        omega_rad_s: Vector3::new(p, 0.0, 0.0),
+        attitude: q0,
+        ..State::rest()
+    };
+    let (last, st) = sim::fly(
+        &m,
+        &s0,
+        &InputPlan::default(),
+        Integrator::Adaptive {
+            rtol: tol,
+            atol: tol,
+            max_step_s: 10.0,
+        },
+        duration,
+    )
+    .unwrap();
+    let exact = q0 * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), p * duration);
+    let err = (last.attitude.quaternion().coords - exact.quaternion().coords).norm();
+    (err, st)
+}
+
+#[test]
+fn dormand_prince_error_scales_with_the_tolerance_and_rejects_steps() {
+    // On x' = A x (the spin above) the global error of an error-per-step controlled 5(4) pair grows
+    // with the tolerance like tol^(5/5)..tol^(5/4)x(log): over three decades of tolerance the error
+    // must shrink by between 10^2.5 and 10^4 and stay within 1000 tol (measured ~30 tol). A first
+    // step of 10 ms at p = 40 rad/s turns the body 0.2 rad, far beyond a 1e-10 tolerance, so steps
+    // are rejected and the run is still accurate.
+    let (e6, s6) = spin_error(2.0, 1e-6, 20.0);
+    let (e9, s9) = spin_error(2.0, 1e-9, 20.0);
+    assert!(e6 < 1e-3 && e9 < 1e-6, "{e6} {e9}");
+    let ratio = e6 / e9;
+    assert!(
+        (10f64.powf(2.5)..1e4).contains(&ratio),
+        "error ratio {ratio} ({e6} / {e9})"
+    );
+    assert!(s9.steps > 3 * s6.steps, "{} vs {}", s9.steps, s6.steps);
+    let (e, st) = spin_error(40.0, 1e-10, 2.0);
+    assert!(st.rejected > 0, "{st:?}");
+    assert!(e < 1e-7, "{e}");
 }

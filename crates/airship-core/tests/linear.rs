@@ -5,7 +5,7 @@ use airship_core::linear::{self, LinearModel, Mat8, Mat8x5};
 use airship_core::modes;
 use airship_core::trim::{self, TrimRequest};
 use airship_core::Model;
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, Vector3};
 
 #[test]
 fn jacobian_of_a_known_nonlinear_system() {
@@ -166,8 +166,19 @@ fn all_modes_are_neutrally_stable_at_zero_speed() {
         .iter()
         .find(|m| m.name == "pitch-incidence oscillation")
         .unwrap();
-    let i_eff = 1.0 / m.total_mass_inverse[(4, 4)];
-    let w = (m.mass_kg * m.g * m.cg_m.z / i_eff).sqrt();
+    // Rigid-body part by hand from vehicles/skyship500.toml: m = 6,309 kg, z_g = 5.18 m,
+    // I_yy,CV = 850,900 + m z_g^2 (parallel axes), M[u][q] = m z_g; M_A from the model.
+    let (mass, zg) = (6309.0, 5.18);
+    let a = &m.added_mass;
+    let ix = [0usize, 2, 4];
+    let mut lon = nalgebra::Matrix3::from_fn(|r, c| a[(ix[r], ix[c])]);
+    lon[(0, 0)] += mass;
+    lon[(1, 1)] += mass;
+    lon[(2, 2)] += 850900.0 + mass * zg * zg;
+    lon[(0, 2)] += mass * zg;
+    lon[(2, 0)] += mass * zg;
+    let i_eff = 1.0 / lon.try_inverse().unwrap()[(2, 2)];
+    let w = (mass * 9.80665 * zg / i_eff).sqrt();
     assert!(
         (pitch.eigenvalue.im - w).abs() < 1e-4 * w,
         "{} vs {w}",
@@ -197,13 +208,34 @@ fn modes_keep_their_identity_across_speed() {
                 );
             }
         }
-        let names: Vec<&str> = s.modes.iter().map(|m| m.name).collect();
-        for n in modes::LONG_NAMES.iter().chain(modes::LAT_NAMES.iter()) {
-            assert!(
-                names.contains(n),
-                "{n} missing at {} m/s: {names:?}",
-                s.speed_m_s
-            );
+        // The names are present by construction; what can go wrong is the assignment. Each named
+        // mode's eigenvalue must be an eigenvalue of its own block of A (4 longitudinal, 4 lateral,
+        // each used once): the multisets agree to 1e-9 1/s (one Schur form against another).
+        let lm = &s.linear;
+        for (names, block) in [
+            (&modes::LONG_NAMES[..], lm.a_long()),
+            (&modes::LAT_NAMES[..], lm.a_lat()),
+        ] {
+            let mut want: Vec<Complex<f64>> =
+                linear::eigen(&DMatrix::from_column_slice(4, 4, block.as_slice()))
+                    .into_iter()
+                    .map(|(l, _)| l)
+                    .collect();
+            for n in names {
+                let md = s.modes.iter().find(|m| m.name == *n).unwrap();
+                let (k, d) = want
+                    .iter()
+                    .enumerate()
+                    .map(|(k, l)| (k, (l - md.eigenvalue).norm()))
+                    .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+                assert!(
+                    d < 1e-9,
+                    "{n} at {} m/s: {} not in {want:?}",
+                    s.speed_m_s,
+                    md.eigenvalue
+                );
+                want.remove(k);
+            }
         }
     }
     // The surge mode is the 1-DOF forward-speed motion at every speed (paper, mode 1).
@@ -280,4 +312,97 @@ fn bode_matches_first_and_second_order_closed_forms() {
     // Resonant peak 1 / (2 z sqrt(1 - z^2)) near wn.
     let peak = mag.iter().cloned().fold(f64::MIN, f64::max);
     assert!((peak - 20.0 * (1.0 / (2.0 * z * (1.0 - z * z).sqrt())).log10()).abs() < 0.05);
+}
+
+#[test]
+fn b_matrix_signs_and_columns_follow_the_documented_conventions() {
+    // Inputs [elevator, rudder, aileron, thrust, vectoring]; rows X = [u, w, q, theta, v, p, r, phi].
+    // delta_E > 0 (trailing edge down) pitches the nose down: B[q][elevator] < 0, and moves nothing
+    // lateral; delta_R > 0 (trailing edge left) yaws the nose left: B[r][rudder] < 0, nothing
+    // longitudinal (1e-9 of the column; mirror-image fins). Swapping the two columns fails both.
+    // Thrust: the thrust line (two ducts 6.4 m below the CV) gives B[:, thrust] = (M + M_A)^-1 of the
+    // unit-thrust wrench (1, 0, 0; 0, 6.4, 0): u up, q up (nose-up couple); 1e-6 relative (the
+    // central difference is exact for a linear input, up to rounding over h = 1e-5 x 14 kN).
+    // Aileron (no aileron gains on the built-in ship): zero column.
+    let m = common::skyship();
+    let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
+    let lm = linear::linearize(&m, &tr, linear::RELATIVE_STEP);
+    let b = &lm.b;
+    let (q, r, u) = (2, 6, 0);
+    assert!(b[(q, 0)] < 0.0, "B[q][elevator] = {}", b[(q, 0)]);
+    assert!(b[(r, 1)] < 0.0, "B[r][rudder] = {}", b[(r, 1)]);
+    let col = |j: usize| (0..8).fold(0.0_f64, |a, i| a.max(b[(i, j)].abs()));
+    for i in 4..8 {
+        assert!(
+            b[(i, 0)].abs() < 1e-9 * col(0),
+            "lateral row {i} of the elevator column"
+        );
+    }
+    for i in 0..4 {
+        assert!(
+            b[(i, 1)].abs() < 1e-9 * col(1),
+            "longitudinal row {i} of the rudder column"
+        );
+    }
+    assert_eq!(col(2), 0.0, "no aileron gains");
+    let unit = nalgebra::Vector6::new(1.0, 0.0, 0.0, 0.0, 6.4, 0.0);
+    let acc = m.total_mass_inverse * unit;
+    for (row, k) in [(0usize, 0usize), (1, 2), (2, 4), (4, 1), (5, 3), (6, 5)] {
+        assert!(
+            (b[(row, 3)] - acc[k]).abs() < 1e-6 * acc.abs().max(),
+            "B[{row}][thrust] = {} vs {}",
+            b[(row, 3)],
+            acc[k]
+        );
+    }
+    assert!(b[(u, 3)] > 0.0 && b[(q, 3)] > 0.0);
+}
+
+#[test]
+fn a_steady_wind_enters_the_linear_model_as_the_closed_form_says() {
+    // Tail wind W = 5 m/s from the south (blowing north, NED (5, 0, 0)), heading north, level trim
+    // at the same airspeed: the trim is the still-air one moved by the wind (Galilean), and in the
+    // linear model the velocity columns are unchanged, while pitching the ship tilts the wind in
+    // body axes, wind_b = (W cos th, 0, W sin th), so the air-relative velocity changes by
+    // -d(wind_b)/d(theta) = (W sin th, 0, -W cos th) per radian:
+    //   A_wind[:, theta] = A_still[:, theta] + W sin(th) A[:, u] - W cos(th) A[:, w]
+    // on the acceleration rows (the kinematic rows are unchanged). Tolerance 1e-6 of the largest
+    // entry of A (the step test's bound).
+    let still = common::skyship();
+    let mut s = common::skyship_spec();
+    s.environment.wind_ned_m_s = [5.0, 0.0, 0.0];
+    let windy = Model::new(&s).unwrap();
+    let t0 = trim::trim(&still, &TrimRequest::level(&still, 12.86)).unwrap();
+    let t1 = trim::trim(&windy, &TrimRequest::level(&windy, 12.86)).unwrap();
+    assert!(
+        (t0.theta_rad - t1.theta_rad).abs() < 1e-9 && (t0.alpha_rad - t1.alpha_rad).abs() < 1e-9
+    );
+    assert!((t1.inputs.thrust_n - t0.inputs.thrust_n).abs() < 1e-5 * t0.inputs.thrust_n);
+    let th = t1.theta_rad;
+    let ground = t1.state.attitude.transform_vector(&t1.state.velocity_m_s);
+    let air = t0.state.attitude.transform_vector(&t0.state.velocity_m_s);
+    assert!((ground - air - Vector3::new(5.0, 0.0, 0.0)).norm() < 1e-9);
+    let a0 = linear::linearize(&still, &t0, linear::RELATIVE_STEP).a;
+    let a1 = linear::linearize(&windy, &t1, linear::RELATIVE_STEP).a;
+    let tol = 1e-6 * a0.abs().max();
+    let (cu, cw, cth, cv) = (0, 1, 3, 4);
+    for i in 0..8 {
+        for j in [cu, cw, cv] {
+            assert!((a1[(i, j)] - a0[(i, j)]).abs() < tol, "A[{i}][{j}]");
+        }
+        if i == 3 || i == 7 {
+            continue;
+        }
+        let want = a0[(i, cth)] + 5.0 * th.sin() * a0[(i, cu)] - 5.0 * th.cos() * a0[(i, cw)];
+        assert!(
+            (a1[(i, cth)] - want).abs() < tol,
+            "A[{i}][theta] = {} vs {want} (still air {})",
+            a1[(i, cth)],
+            a0[(i, cth)]
+        );
+    }
+    assert!(
+        (a1[(2, cth)] - a0[(2, cth)]).abs() > 100.0 * tol,
+        "the wind term is exercised"
+    );
 }

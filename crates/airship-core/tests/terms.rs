@@ -91,13 +91,17 @@ fn ellipsoid_hull_added_mass_is_k_times_displaced_air() {
 }
 
 #[test]
-fn lotte_hull_added_mass_within_5_percent_of_table_1() {
+fn lotte_hull_added_mass_matches_table_1_to_its_printed_precision() {
     // Paper Table 1, the paper's own prediction for the bare hull: m11 = 11 kg, m22 = 114 kg.
+    // Tolerances (was 5 % on both): m11 within the paper's rounding, |m11 - 11| < 0.5 kg (it prints
+    // whole kilograms; we get 10.89 kg, 1.001 % low); m22 within 1 % (114.8 kg: 0.7 %; the rounding
+    // of 114 allows only 0.44 %, and our Lotte offsets are estimated). A 3 % error in V or in a Lamb
+    // factor, which 5 % let through, fails the m22 bound.
     let m = common::lotte();
     let m11 = m.added_mass_hull[(0, 0)];
     let m22 = m.added_mass_hull[(1, 1)];
-    assert!((m11 - 11.0).abs() / 11.0 < 0.05, "m11 = {m11}");
-    assert!((m22 - 114.0).abs() / 114.0 < 0.05, "m22 = {m22}");
+    assert!((m11 - 11.0).abs() < 0.5, "m11 = {m11}");
+    assert!((m22 - 114.0).abs() / 114.0 < 0.01, "m22 = {m22}");
 }
 
 // ---------------------------------------------------------------- Fins' added mass, Eqs. (9)-(10)
@@ -279,18 +283,45 @@ fn munk_moment_sign_magnitude_and_axial_limit() {
 }
 
 #[test]
-fn added_mass_coupling_does_no_work() {
-    // Kirchhoff: the coupling terms of Eq. (6) conserve the fluid's kinetic energy, so their power
-    // F.v + M.w is zero for any motion.
-    let m = common::skyship();
-    let b = Blocks::of(&m.added_mass);
-    let a = air([12.0, -2.0, 3.0], [0.05, -0.1, 0.2]);
-    let t = added_mass::coupling(&b, &a);
-    let p = t.force.dot(&a.v_air) + t.moment.dot(&a.omega);
-    assert!(
-        p.abs() < 1e-9 * (t.force.norm() * 12.0 + t.moment.norm()),
-        "power {p}"
-    );
+fn added_mass_coupling_matches_the_component_form_of_kirchhoffs_equations() {
+    // Replaces a "does no work" check, which holds for any matrix. For a diagonal M_A (the bare
+    // ellipsoid, Eq. 8) Kirchhoff's equations written out by component (Imlay 1961, DTMB Rep. 1528;
+    // Fossen, Handbook of Marine Craft Hydrodynamics, 2011, Sec. 6.3.1) give the force on the body
+    //   X = m22 v r - m33 w q,  Y = m33 w p - m11 u r,  Z = m11 u q - m22 v p,
+    //   K = (m22 - m33) v w + (m55 - m66) q r,  M = (m33 - m11) u w + (m66 - m44) p r,
+    //   N = (m11 - m22) u v + (m44 - m55) p q.
+    // Y = -m11 u r is the fluid's share of the centripetal force in a turn; M is the Munk moment.
+    // Tolerance 1e-12 relative: the same products summed in another order.
+    let m = common::ellipsoid();
+    let d = m.added_mass.diagonal();
+    let (m11, m22, m33, m44, m55, m66) = (d[0], d[1], d[2], d[3], d[4], d[5]);
+    for (v, w) in [
+        ([12.0, -2.0, 3.0], [0.05, -0.1, 0.2]),
+        ([-4.0, 1.0, -0.5], [-0.3, 0.02, 0.07]),
+        ([0.0, 0.0, 2.0], [0.1, 0.0, -0.2]),
+    ] {
+        let a = air(v, w);
+        let t = added_mass::coupling(&Blocks::of(&m.added_mass), &a);
+        let ([u, v, w], [p, q, r]) = (v, w);
+        let want = [
+            m22 * v * r - m33 * w * q,
+            m33 * w * p - m11 * u * r,
+            m11 * u * q - m22 * v * p,
+            (m22 - m33) * v * w + (m55 - m66) * q * r,
+            (m33 - m11) * u * w + (m66 - m44) * p * r,
+            (m11 - m22) * u * v + (m44 - m55) * p * q,
+        ];
+        let got = t.to_vector();
+        let scale = want.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        for i in 0..6 {
+            assert!(
+                (got[i] - want[i]).abs() <= 1e-12 * scale,
+                "component {i} at {v:?} {w:?}: {} vs {}",
+                got[i],
+                want[i]
+            );
+        }
+    }
 }
 
 // ---------------------------------------------------------------- Viscous crossflow, Eqs. (11)-(15)
@@ -548,21 +579,39 @@ fn positive_elevator_pitches_nose_down_and_positive_rudder_yaws_nose_left() {
 
 #[test]
 fn flap_lift_is_eq24() {
-    // Delta C_L = C_L_alpha tau eta_d k3D delta on the fin area at the fin's q0 (one fin, 5 deg).
+    // Delta C_L = C_L_alpha tau eta_d k3D delta on the fin area at the fin's q0 (one fin, 5 deg),
+    // every factor computed here from its source, not from the model:
+    // - C_L_alpha = 2 pi A / (2 + sqrt(A^2 (1 + tan^2 L_c/2) + 4)) (Helmbold/DATCOM; the formula is
+    //   pinned at known points in `helmbold_lift_slope_at_known_points`), A = 2 span^2 / area of the
+    //   Skyship fin (root 8, tip 5, span 4.25 m, LE sweep 35 deg, from vehicles/skyship500.toml);
+    // - tau = 1 - (th - sin th)/pi, th = acos(2 c_f/c - 1), c_f/c = 0.4 (Eq. 25);
+    // - eta_d = 1.0 at 5 deg for c_f/c = 0.4 (Roskam Part VI Fig. 8.13, digitised table row 0.4);
+    // - k3D bilinear in the digitised Roskam Fig. 8.53b grid (rows tau 0.6 and 0.8, columns AR 1
+    //   and 1.5: 1.207, 1.173; 1.090, 1.074).
+    // Tolerance 1e-9 relative: the same arithmetic in another order.
     let m = common::plus_tail_skyship();
     let f = &m.fins[1];
     let flap = f.flap.as_ref().unwrap();
     let flow = f.aero.flow(1.225, &air([10.0, 0.0, 0.0], [0.0; 3]));
     let d = 5.0_f64.to_radians();
     let w = flap.eval(1.225, &flow, d);
-    let cla = f.aero.lift_slope_ratio * 2.0 * PI;
-    let tau = factors::flap_tau(0.4);
-    let want =
-        0.5 * 1.225 * 100.0 * f.aero.geom.area_m2 * cla * tau * flap.eta_d.at(d) * flap.k3d * d;
-    assert!((w.force.dot(&f.aero.geom.normal) - want).abs() < 1e-9 * want);
+    let (root, tip, span) = (8.0_f64, 5.0_f64, 4.25_f64);
+    let area = 0.5 * (root + tip) * span;
+    let aspect = 2.0 * span * span / area;
+    let tan_c2 = 35f64.to_radians().tan() + (tip - root) / (2.0 * span);
+    let cla = 2.0 * PI * aspect / (2.0 + (aspect * aspect * (1.0 + tan_c2 * tan_c2) + 4.0).sqrt());
+    let th = (2.0_f64 * 0.4 - 1.0).acos();
+    let tau = 1.0 - (th - th.sin()) / PI;
+    let eta_d = 1.0;
+    let ta = (aspect - 1.0) / 0.5;
+    let row6 = 1.207 + ta * (1.173 - 1.207);
+    let row8 = 1.090 + ta * (1.074 - 1.090);
+    let k3d = row6 + (tau - 0.6) / 0.2 * (row8 - row6);
+    let want = 0.5 * 1.225 * 100.0 * area * cla * tau * eta_d * k3d * d;
+    let got = w.force.dot(&f.aero.geom.normal);
     assert!(
-        (flap.eta_d.at(d) - 1.0).abs() < 0.01,
-        "Roskam eta_d is 1 below 10 deg"
+        (got - want).abs() < 1e-9 * want,
+        "flap lift {got} N, Eq. 24 by hand {want} N"
     );
     // Deflection limit.
     assert!(
@@ -572,6 +621,85 @@ fn flap_lift_is_eq24() {
         }) - 30f64.to_radians())
         .abs()
             < 1e-12
+    );
+}
+
+#[test]
+fn helmbold_lift_slope_at_known_points() {
+    // C_L_alpha / C_l_alpha = A / (2 + sqrt(A^2 (1 + tan^2 L) + 4)) (DATCOM 4.1.3.2, Helmbold):
+    // A = 2, L = 0: 2 / (2 + sqrt 8); A = 4, L = 45 deg: 4 / (2 + sqrt 36) = 1/2 exactly;
+    // slender-wing limit (R. T. Jones): C_L_alpha -> pi A / 2, ratio -> A/4; A -> infinity: 1.
+    let r = factors::lift_slope_ratio;
+    assert!((r(2.0, 0.0) - 2.0 / (2.0 + 8f64.sqrt())).abs() < 1e-15);
+    assert!((r(4.0, PI / 4.0) - 0.5).abs() < 1e-15);
+    assert!((r(1e-3, 0.0) / 2.5e-4 - 1.0).abs() < 1e-3);
+    assert!((r(1e6, 0.0) - 1.0).abs() < 1e-5);
+}
+
+#[test]
+fn flap_k3d_reproduces_the_digitised_roskam_curve_at_tau_half() {
+    // Roskam Part VI Fig. 8.53b / DATCOM Fig. 6.1.4.1-15 at tau = 0.5, digitised (data/
+    // flap_k3d_tau0.5.csv, FAST-GA's k_a_delta.csv). At the grid's aspect ratios the grid must give
+    // the digitised value (1e-12); between them, for AR >= 1 (every fin we fly: Skyship 1.31),
+    // linear interpolation on the grid stays within 0.005 of the curve (its curvature over a 0.5..2
+    // AR grid step; measured 0.004 at AR 1.816). Below AR 1 the grid (nodes 0, 0.5, 1) is too coarse
+    // for the curve: at AR 0.237 it gives 1.547 against 1.498 (3 %), at 0.895 1.309 against 1.302,
+    // which this test records rather than hides.
+    for r in csv_rows(include_str!("../data/flap_k3d_tau0.5.csv")) {
+        let (ar, k) = (r[0], r[1]);
+        let got = factors::flap_k3d(0.5, ar);
+        if [0.0, 0.5, 1.0, 2.0, 4.0, 5.0].contains(&ar) {
+            assert!((got - k).abs() < 1e-12, "AR {ar}: {got} vs {k}");
+        } else if ar >= 1.0 {
+            assert!((got - k).abs() < 0.005, "AR {ar}: {got} vs {k}");
+        } else {
+            assert!((got - k).abs() < 0.05, "AR {ar}: {got} vs {k}");
+        }
+    }
+    // tau = 1 (the whole chord turns): k3D = 1 at every aspect ratio.
+    assert_eq!(factors::flap_k3d(1.0, 1.3), 1.0);
+}
+
+#[test]
+fn flap_centre_of_pressure_and_drag_factor() {
+    // Centre of pressure (Eq. 27): the flap's lift acts at (1/4 - dCm/dCL) c aft of the leading edge
+    // at mid-span, with dCm/dCL from Glauert's thin-airfoil integrals (dCl = 2 (pi - th + sin th),
+    // dCm_1/4 = -(2 sin th - sin 2 th)/4). Drag (Eq. 26): 1.7 (c_f/c)^1.38 (S_f/S_FA) sin^2 delta
+    // with S_f/S_FA = c_f/c, as the force -rho |V| u S Delta C_D / 2. Skyship fin as a + tail
+    // starboard fin (e_s = +y): root LE 34.64 m, LE sweep 35 deg, span 4.25, chords 8 and 5 m.
+    let m = common::plus_tail_skyship();
+    let f = &m.fins[1];
+    let flap = f.flap.as_ref().unwrap();
+    let s_root = f.aero.geom.s_root_m;
+    let s_mid = s_root + 0.5 * 4.25;
+    let le = 34.64 + 0.5 * 4.25 * 35f64.to_radians().tan();
+    let chord = 0.5 * (8.0 + 5.0);
+    let th = (2.0_f64 * 0.4 - 1.0).acos();
+    let dcm_dcl = -(2.0 * th.sin() - (2.0 * th).sin()) / 4.0 / (2.0 * (PI - th + th.sin()));
+    let station = le + (0.25 - dcm_dcl) * chord;
+    let x = m.hull.cv_from_nose_m - station;
+    let cp = flap.center_of_pressure_m;
+    assert!(
+        (cp.x - x).abs() < 1e-12 && (cp.y - s_mid).abs() < 1e-12 && cp.z.abs() < 1e-12,
+        "{cp:?} vs ({x}, {s_mid}, 0)"
+    );
+    assert!(
+        dcm_dcl < 0.0 && station > le + 0.25 * chord,
+        "aft of the quarter chord"
+    );
+    // The moment of the flap's wrench is r_cp x F: M_y / F_z = -x, M_x / F_z = s_mid.
+    let flow = f.aero.flow(1.225, &air([10.0, 0.0, 0.0], [0.0; 3]));
+    let d = 12f64.to_radians();
+    let w = flap.eval(1.225, &flow, d);
+    assert!((w.moment.y / w.force.z + x).abs() < 1e-9 * x.abs());
+    assert!((w.moment.x / w.force.z - s_mid).abs() < 1e-9 * s_mid);
+    let cd = 1.7 * 0.4_f64.powf(1.38) * 0.4;
+    assert!((flap.cd_factor - cd).abs() < 1e-15);
+    let drag = -0.5 * 1.225 * 10.0 * 10.0 * f.aero.geom.area_m2 * cd * d.sin().powi(2);
+    assert!(
+        (w.force.x - drag).abs() < 1e-9 * drag.abs(),
+        "{} vs {drag}",
+        w.force.x
     );
 }
 
@@ -1041,4 +1169,170 @@ fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
         (steady.moment.y - (f[(2, 2)] - f[(0, 0)]) * 12.0 * 1.5).abs()
             < 1e-9 * steady.moment.y.abs()
     );
+}
+
+// ---------------------------------------------------------------- Oracles added for issue 14
+
+/// The ellipsoid's crossflow integrals from eps0 = 0.905 L to the tail in closed form
+/// (semi-axes a, b; t = eps/a - 1, t0 = 0.81): (B, B_x, A, A_x) of docs/model.md,
+/// B = S(L) - S(eps0) = -pi b^2 (1 - t0^2), B_x = int S' x = 2 pi b^2 a (1 - t0^3)/3,
+/// A = int 2R = a b (pi/2 - t0 sqrt(1 - t0^2) - asin t0), A_x = int 2R x = -2 a^2 b (1 - t0^2)^1.5 / 3.
+fn ellipsoid_crossflow_integrals(a: f64, b: f64) -> (f64, f64, f64, f64) {
+    let t0 = 0.81_f64;
+    (
+        -PI * b * b * (1.0 - t0 * t0),
+        2.0 * PI * b * b * a * (1.0 - t0.powi(3)) / 3.0,
+        a * b * (PI / 2.0 - t0 * (1.0 - t0 * t0).sqrt() - t0.asin()),
+        -2.0 * a * a * b * (1.0 - t0 * t0).powf(1.5) / 3.0,
+    )
+}
+
+#[test]
+fn hull_crossflow_side_force_and_yaw_moment_match_the_ellipsoid_closed_form() {
+    // Eqs. (11)-(15) in the yaw plane on the 20 x 5 m ellipsoid, sideslip and yaw rate:
+    // v_V = v + r x0 at eps0 (x0 = -8.1 m), c = |v_V|,
+    //   F_y = -[-rho u (k2 - k1) B + rho c eta C_DC A / 2] v_V,
+    //   M_z = -[-rho u (k2 - k1) B_x + rho c eta C_DC A_x / 2] v_V,
+    // with the integrals in closed form (above). Signs: both parts oppose the sideslip, and the aft
+    // load turns the nose into the relative wind (M_z > 0 for v_V > 0). Tolerance 1e-6 relative:
+    // the 400-panel Gauss rule on sqrt(1 - t^2), whose slope is unbounded at the tail
+    // (measured 2e-8).
+    let m = common::ellipsoid();
+    let (rho, u) = (1.225, 10.0);
+    let k = factors::lamb(4.0);
+    let (bb, bx, aa, ax) = ellipsoid_crossflow_integrals(10.0, 2.5);
+    let x0 = m.crossflow.forward.x0_m;
+    assert!((x0 + 8.1).abs() < 1e-12);
+    for (v, r) in [(1.5, 0.0), (-2.0, 0.0), (0.0, 0.05), (0.8, -0.1)] {
+        let t = m.crossflow.eval(rho, &air([u, v, 0.0], [0.0, 0.0, r]));
+        let vv: f64 = v + r * x0;
+        let c = vv.abs();
+        let visc = 0.5 * rho * c * m.crossflow.eta * 1.2;
+        let fy = -(-rho * u * (k.k2 - k.k1) * bb + visc * aa) * vv;
+        let mz = -(-rho * u * (k.k2 - k.k1) * bx + visc * ax) * vv;
+        assert!(
+            (t.force.y - fy).abs() < 1e-6 * fy.abs(),
+            "v {v} r {r}: F_y {} vs {fy}",
+            t.force.y
+        );
+        assert!(
+            (t.moment.z - mz).abs() < 1e-6 * mz.abs(),
+            "v {v} r {r}: M_z {} vs {mz}",
+            t.moment.z
+        );
+        assert!(t.force.y * vv < 0.0 && t.moment.z * vv > 0.0, "v {v} r {r}");
+        assert!(t.force.z.abs() + t.moment.y.abs() + t.moment.x.abs() < 1e-12 * fy.abs());
+    }
+}
+
+#[test]
+fn fin_downwash_on_the_hull_is_eq21_integrated_directly() {
+    // Eq. (21) directly: the hull carries rho V S dw_d/deps per unit length, w_d = V (C_La/C_la)
+    // alpha_F g(eps) along the fin's lift direction, g the Eq. (22) kernel integral (itself checked
+    // against Biot-Savart above). Here dw_d/deps is a central difference of g on a 1 mm grid and the
+    // integral a trapezoid rule, independent of the code's integration by parts. Starboard fin of
+    // a + tail (n = (0, 0, -1), e_s = +y) on the 20 x 5 m ellipsoid: the hull force is along the
+    // fin's own force and its moment M_y = int x dF_z, nose-down for w > 0 like the fin's.
+    // Tolerance 1e-4 relative: the O(h^2) difference and trapezoid errors (h = 1 mm).
+    let m = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
+    let f = &m.fins[1];
+    let flow = f.aero.flow(1.225, &air([20.0, 0.0, 1.0], [0.0; 3]));
+    let got = f.downwash.eval(&f.aero, &flow);
+    let own = f.aero.normal_force(&flow);
+    let n = 20000;
+    let h = 20.0 / n as f64;
+    let g = |e: f64| f.aero.geom.downwash_kernel(e);
+    let (mut j0, mut j1) = (0.0, 0.0);
+    for i in 1..n {
+        let e = i as f64 * h;
+        let dg = (g(e + h) - g(e - h)) / (2.0 * h);
+        j0 += h * m.hull.area(e) * dg;
+        j1 += h * m.hull.area(e) * m.hull.x_of(e) * dg;
+    }
+    // Force along the lift direction (-n sign(alpha)): F = -rho V^2 kappa alpha J0 n.
+    let scale = -1.225 * flow.speed * flow.speed * f.aero.lift_slope_ratio * flow.alpha;
+    let fz = scale * j0 * f.aero.geom.normal.z;
+    let my = scale * j1 * f.aero.geom.span_dir.y;
+    assert!(
+        (got.force.z - fz).abs() < 1e-4 * fz.abs(),
+        "F_z {} vs {fz}",
+        got.force.z
+    );
+    assert!(
+        (got.moment.y - my).abs() < 1e-4 * my.abs(),
+        "M_y {} vs {my}",
+        got.moment.y
+    );
+    assert!(got.force.z < 0.0 && own.force.z < 0.0, "up, with the fin");
+    assert!(
+        got.moment.y < 0.0 && own.moment.y < 0.0,
+        "nose-down, with the fin"
+    );
+    assert!(got.force.y.abs() + got.moment.z.abs() < 1e-12 * got.force.z.abs());
+}
+
+#[test]
+fn k44_and_the_roll_added_inertia_of_flat_fins() {
+    // k44 (Fig. 4) is normalised so that R/b = 0, a cruciform of flat plates, gives exactly
+    // m44 = (2/pi) rho b^4 per unit length (Bryson 1954; data/k44_cruciform.csv): k44(0) = 1.
+    assert_eq!(factors::k44(0.0), 1.0);
+    assert_eq!(factors::k44(1.0), 0.0, "no fin left when b = R");
+    // Through the model: four rectangular fins (chord c) on a hull of radius 2e-4 m at the fins,
+    // eta_f = 1: m44 = (2/pi) rho b^4 c. Tolerance 1e-3: R/b = 1e-4 and k44 rises as (R/b)^2.
+    let rho = 1.225;
+    let (c, span) = (4.0, 3.0);
+    let roll_of = |rolls: &[f64]| {
+        let mut s = common::ellipsoid_spec();
+        s.hull.length_m = 100.0;
+        s.hull.max_diameter_m = 4e-4;
+        s.mass.total_kg = 1.0;
+        s.mass.cg_m = [0.0; 3];
+        s.mass.inertia_kg_m2.ixx = 1.0;
+        s.mass.inertia_kg_m2.iyy = 1.0;
+        s.mass.inertia_kg_m2.izz = 1.0;
+        s.thrusters.clear();
+        s.fins = rolls
+            .iter()
+            .map(|&r| rect_fin("f", r, 50.0 - 0.5 * c, c, span))
+            .collect();
+        s.aerodynamics.fin_added_mass_efficiency = Some(1.0);
+        let m = Model::new(&s).unwrap();
+        (m.added_mass_fins[(3, 3)], m.fins[0].aero.geom.s_tip_m)
+    };
+    let (m44, b) = roll_of(&[0.0, 90.0, 180.0, 270.0]);
+    let want = 2.0 / PI * rho * b.powi(4) * c;
+    assert!((m44 - want).abs() / want < 1e-3, "{m44} vs {want}");
+    // Two fins (a flat plate of half-width b): the exact value is pi rho b^4 / 8 per unit length
+    // (Lamb, Hydrodynamics sec. 72). The model gives each fin a quarter of the cruciform value,
+    // rho b^4 / pi for the pair: 8/pi^2 = 0.81 of the exact value, 19 % low. This pins that
+    // known deviation of the generalisation to non-cruciform tails (docs/model.md, Eq. 9).
+    let (m44_2, b) = roll_of(&[0.0, 180.0]);
+    let plate = PI / 8.0 * rho * b.powi(4) * c;
+    assert!(
+        (m44_2 / plate - 8.0 / (PI * PI)).abs() < 1e-3,
+        "{m44_2} vs {plate}"
+    );
+}
+
+#[test]
+fn crossflow_eta_reproduces_jorgensen_and_allen_perkins() {
+    // Jorgensen, NASA TR R-474 (1977) Fig. 2, digitised (data/crossflow_eta.csv): the nodes exactly.
+    let text = include_str!("../data/crossflow_eta.csv");
+    for r in csv_rows(text) {
+        assert!((factors::crossflow_eta(r[0]) - r[1]).abs() < 1e-12);
+    }
+    // Allen & Perkins, NACA TR 1048 (1951), the same curve family as quoted independently:
+    // L/D 2, 4, 6, 10, 20 -> 0.57, 0.60, 0.62, 0.66, 0.74 (L/D 4 -> 0.60, the issue's point).
+    // Tolerance 0.025: the two published curves differ by up to 0.022 (at L/D 10), and both are
+    // read off figures.
+    for (ld, eta) in [
+        (2.0, 0.57),
+        (4.0, 0.60),
+        (6.0, 0.62),
+        (10.0, 0.66),
+        (20.0, 0.74),
+    ] {
+        let got = factors::crossflow_eta(ld);
+        assert!((got - eta).abs() < 0.025, "L/D {ld}: {got} vs {eta}");
+    }
 }
