@@ -4,7 +4,8 @@
 Runs the `airship` binary given as the first argument, loads its exported linear model the way a
 user would (numpy.loadtxt of A.csv ..., control.ss), and compares:
   1. eigenvalues of A_long and A_lat from `airship modes` with numpy.linalg.eigvals;
-  2. the Bode response from `airship bode` with scipy.signal.freqresp and control.frequency_response;
+  2. the Bode response (magnitude and phase) from `airship bode` with scipy.signal.freqresp and
+     control.frequency_response;
   3. the JSON matrices with the CSV exports.
 Prints one line per check and a closing 'N passed, N failed' line; exits 1 on any failure.
 """
@@ -73,6 +74,11 @@ with tempfile.TemporaryDirectory() as d:
                 resp = control.frequency_response(sys_[o, i], w)
                 hm = np.abs(np.asarray(resp.complex).reshape(-1))
                 check(f"{speed} m/s {out}/{inp} magnitude vs python-control", np.allclose(20 * np.log10(hm), bode["magnitude_db"], atol=1e-8))
+                # Phases too (a sign error in B or C flips the phase by 180 deg and leaves every
+                # magnitude alone): python-control's angle against ours, modulo 360.
+                pc_ph = np.degrees(np.angle(np.asarray(resp.complex).reshape(-1)))
+                dpc = (ours_ph - pc_ph + 180) % 360 - 180
+                check(f"{speed} m/s {out}/{inp} phase vs python-control", np.abs(dpc).max() < 1e-7, np.abs(dpc).max())
 
 print(f"crosscheck: {passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -179,7 +179,7 @@ pub const MAX_SPEED_M_S: f64 = 150.0;
 pub fn parse_speed(s: &str) -> Result<f64, String> {
     let t = s.trim();
     let (num, factor) = if let Some(n) = t.strip_suffix("kt") {
-        (n, 0.514_444_444)
+        (n, 1852.0 / 3600.0) // the international knot, exactly
     } else if let Some(n) = t.strip_suffix("km/h") {
         (n, 1.0 / 3.6)
     } else if let Some(n) = t.strip_suffix("m/s") {

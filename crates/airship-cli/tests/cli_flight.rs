@@ -33,6 +33,33 @@ fn default_simulation_writes_csv_and_plots_and_is_byte_identical_twice() {
     }
     // 20 s at 0.05 s per row, plus the row at t = 0.
     assert_eq!(text.lines().count(), 1 + 401);
+    // What was flown, not only the columns: the built-in doublet (+5 deg elevator from 5 s, -5 deg
+    // from 9 s, 0 from 13 s, on the trim value) at 25 kt (12.861 m/s airspeed at t = 0), and the
+    // response's sign (delta_E > 0 pitches the nose down: q < 0 by 7 s; the reverse by 11 s).
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let at = |t: f64, n: &str| rows.iter().find(|r| (r[0] - t).abs() < 1e-9).unwrap()[col(n)];
+    let e0 = at(0.0, "elevator_deg");
+    for (t, de) in [
+        (4.95, 0.0),
+        (5.0, 5.0),
+        (8.95, 5.0),
+        (9.0, -5.0),
+        (12.95, -5.0),
+        (13.0, 0.0),
+    ] {
+        assert!(
+            (at(t, "elevator_deg") - e0 - de).abs() < 1e-9,
+            "elevator at {t}"
+        );
+    }
+    assert!((at(0.0, "airspeed_m_s") - 12.861).abs() < 1e-9);
+    assert!(at(0.0, "q_deg_s").abs() < 1e-9);
+    assert!(at(7.0, "q_deg_s") < -0.1 && at(11.0, "q_deg_s") > 0.1);
     let png = std::fs::read(d.path().join("a/response.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let svg = std::fs::read_to_string(d.path().join("a/response.svg")).unwrap();
@@ -89,8 +116,11 @@ fn trim_that_cannot_close_names_the_equation() {
     std::fs::write(d.path().join("heavy.toml"), v).unwrap();
     let (c, _, e) = airship_in(d.path(), &["trim", "heavy.toml", "--speed", "5"]);
     assert_eq!(c, 2, "{e}");
+    // Regression: "does not close" and "equation" are in every trim failure; the equation left
+    // open must be named. 1,000 kg of heaviness that 5 m/s of lift and 200 N of thrust cannot carry
+    // leaves the vertical (normal-force) balance open.
     assert!(
-        e.contains("does not close") && e.contains("equation"),
+        e.contains("the normal force (wdot) equation does not close"),
         "{e}"
     );
     let (c, out, e) = airship_in(
@@ -107,9 +137,59 @@ fn trim_that_cannot_close_names_the_equation() {
     );
     assert_eq!(c, 0, "{e}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The aids close exactly the balance the rest cannot (replaces "< -5000 N" against 9.8 kN).
+    // `forces` at the trim's alpha, controls and a level attitude gives the total body force and
+    // moment F_lev; the trim flies at pitch theta, where the heaviness (W - B) has body components
+    // (-sin th, 0, cos th) and the CG-below-CV weight a moment -m g z_g sin th about y. So
+    //   aid_z = -(F_lev,z - (W - B)) - (W - B) cos th,
+    //   aid_My = -M_lev,y + m g z_g sin th,
+    // and the axial balance F_lev,x - (W - B) sin th = 0 holds with no aid. Tolerance 1e-3 N
+    // (and N m): the trim closes to 1e-10 g (m + m_A), ~1e-5 N.
+    let num = |x: &serde_json::Value| x.as_f64().unwrap();
+    let deg = |k: &str| num(&v[k]);
+    let c = &v["controls"];
+    let arg = |x: f64| x.to_string();
+    let (c2, out2, e2) = airship_in(
+        d.path(),
+        &[
+            "forces",
+            "heavy.toml",
+            "--speed",
+            "5",
+            "--alpha",
+            &arg(deg("alpha_deg")),
+            "--beta",
+            &arg(deg("beta_deg")),
+            "--elevator",
+            &arg(num(&c["elevator_deg"])),
+            "--rudder",
+            &arg(num(&c["rudder_deg"])),
+            "--thrust",
+            &arg(num(&c["thrust_n"])),
+            "--json",
+        ],
+    );
+    assert_eq!(c2, 0, "{e2}");
+    let fo: serde_json::Value = serde_json::from_str(&out2).unwrap();
+    let tot = &fo["total"];
+    let (mass, g, zg) = (7309.0, 9.80665, 5.18);
+    let veh = common::json_in(d.path(), &["vehicle", "heavy.toml", "--json"]);
+    let heavy_n = num(&veh["mass"]["static_heaviness_kg"]) * g;
+    assert!((heavy_n - 1000.0 * g).abs() < 0.01 * heavy_n, "{heavy_n}");
+    let th = deg("theta_deg").to_radians();
+    let aid_z = -(num(&tot["force_n"][2]) - heavy_n) - heavy_n * th.cos();
+    let aid_my = -num(&tot["moment_n_m"][1]) + mass * g * zg * th.sin();
+    let got_z = num(&v["trim_aids"]["force_z_n"]);
+    let got_my = num(&v["trim_aids"]["moment_y_n_m"]);
+    assert!((got_z - aid_z).abs() < 1e-3, "aid F_z {got_z} vs {aid_z}");
     assert!(
-        v["trim_aids"]["force_z_n"].as_f64().unwrap() < -5000.0,
-        "{v}"
+        (got_my - aid_my).abs() < 1e-3,
+        "aid M_y {got_my} vs {aid_my}"
+    );
+    assert!((num(&tot["force_n"][0]) - heavy_n * th.sin()).abs() < 1e-3);
+    assert!(
+        got_z < -0.5 * heavy_n,
+        "the aid carries most of the heaviness: {got_z}"
     );
 }
 

@@ -156,8 +156,10 @@ fn unreadable_file_and_bad_arguments_exit_2() {
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = airship(&["forces", "--speed", "10", "--alpha", "nan"]);
     assert_eq!(code, 2, "{err}");
-    // A speed that would overflow the forces (JSON would print null for NaN) is refused.
+    // A speed above the model's range (150 m/s) is refused by the speed parser. (The guard on
+    // non-finite forces behind it is tested on its own, within the speed limit:
+    // cli_options.rs, `forces_refuses_non_finite_forces_within_the_speed_limit`.)
     let (code, out, err) = airship(&["forces", "--speed", "1e200", "--json"]);
     assert_eq!(code, 2, "{err}");
-    assert!(out.is_empty() && err.contains("outside the model"));
+    assert!(out.is_empty() && err.contains("above 150 m/s, outside the model"));
 }

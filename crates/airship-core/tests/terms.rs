@@ -767,8 +767,16 @@ fn symmetric_vehicle_in_symmetric_flight_has_no_lateral_force() {
             },
         )
         .total();
+    // Mirror-image fins (sines and cosines exact and mirrored, `fin::sin_cos_deg`) cancel to the
+    // rounding of the sum of their terms: measured 5e-13 N and 6e-12 N m against |F_z| = 4.5 kN and
+    // |M_y| = 20 kN m, i.e. ~1e-16 relative. Bound 1e-12 of the same-plane force and moment (the
+    // old absolute 1e-6 N m had no reason and would pass a 1e-6 leak of a 20 kN m moment).
+    let (fs, ms) = (t.force.z.abs(), t.moment.y.abs());
+    assert!(fs > 1e3 && ms > 1e3, "{t:?}");
     assert!(
-        t.force.y.abs() < 1e-9 && t.moment.x.abs() < 1e-9 && t.moment.z.abs() < 1e-6,
+        t.force.y.abs() < 1e-12 * fs
+            && t.moment.x.abs() < 1e-12 * ms
+            && t.moment.z.abs() < 1e-12 * ms,
         "{t:?}"
     );
 }
