@@ -10,7 +10,7 @@ fn benches(c: &mut Criterion) {
     // The built-in scenario (elevator doublet on the 25 kt trim), as `airship simulate` flies it.
     let mut sc = scenario::load(None, Some(100.0)).unwrap();
     let m = load_model(&sc).unwrap();
-    let tr = trim_level(&m, sc.spec.trim.speed_m_s, 0.0, &[]).unwrap();
+    let tr = trim_level(&m, sc.trim_speed().unwrap(), 0.0, &[]).unwrap();
     sc.plan.base = tr.inputs;
     let plan = sc.plan;
     let dir = tempfile::tempdir().unwrap();

@@ -76,7 +76,7 @@ enum Command {
     /// Run a scenario (default: the built-in elevator doublet at 25 kt): writes DIR/time_history.csv
     /// (all states, inputs, airspeed, alpha, beta and every force term) and DIR/response.svg/.png.
     /// A scenario with [turn_sweep] writes DIR/turn_sweep.csv/.svg/.png instead. SCENARIO is a
-    /// file or a built-in name (elevator_doublet, rudder_step, steady_turns).
+    /// file or a built-in name (elevator_doublet, rudder_step, steady_turns, lotte_release).
     Simulate {
         scenario: Option<String>,
         /// Output directory.

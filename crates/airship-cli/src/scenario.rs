@@ -7,7 +7,7 @@ use airship_core::trim::{AidAxis, TrimVar};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-pub const BUILTIN_SCENARIOS: [(&str, &str); 3] = [
+pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
     (
         "elevator_doublet",
         include_str!("../../../scenarios/elevator_doublet.toml"),
@@ -19,6 +19,10 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 3] = [
     (
         "steady_turns",
         include_str!("../../../scenarios/steady_turns.toml"),
+    ),
+    (
+        "lotte_release",
+        include_str!("../../../scenarios/lotte_release.toml"),
     ),
 ];
 
@@ -41,7 +45,10 @@ pub struct ScenarioSpec {
     pub output_interval_s: Option<f64>,
     /// Override of the vehicle's steady wind (NED, m/s).
     pub wind_ned_m_s: Option<[f64; 3]>,
-    pub trim: TrimSpec,
+    /// Start from a trim (exactly one of `trim` and `initial`).
+    pub trim: Option<TrimSpec>,
+    /// Start from a given state.
+    pub initial: Option<InitialSpec>,
     #[serde(default)]
     pub inputs: Vec<InputSpec>,
     pub schedule: Option<ScheduleSpec>,
@@ -66,6 +73,44 @@ pub struct TrimSpec {
     /// Explicit trim aids (external force/moment axes the trim may use), reported with the trim.
     #[serde(default)]
     pub aids: Vec<String>,
+}
+
+/// A given initial state, and constant commands that the inputs and schedule add to.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Body-axis velocity (u, v, w) relative to the ground (m/s).
+    pub velocity_m_s: [f64; 3],
+    /// Body rates (p, q, r) (deg/s).
+    #[serde(default)]
+    pub rates_deg_s: [f64; 3],
+    /// Roll, pitch, yaw (deg), 3-2-1.
+    #[serde(default)]
+    pub attitude_deg: [f64; 3],
+    #[serde(default)]
+    pub position_ned_m: [f64; 3],
+    #[serde(default)]
+    pub elevator_deg: f64,
+    #[serde(default)]
+    pub rudder_deg: f64,
+    #[serde(default)]
+    pub aileron_deg: f64,
+    #[serde(default)]
+    pub thrust_n: f64,
+    #[serde(default)]
+    pub vectoring_deg: f64,
+}
+
+/// How a time scenario starts.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start {
+    /// From a level (or climbing) trim at this airspeed, with the scenario's trim aids.
+    Trim { speed_m_s: f64, climb_rad: f64 },
+    /// From a given state with constant commands.
+    Initial {
+        state: airship_core::State,
+        inputs: airship_core::Inputs,
+    },
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
@@ -171,6 +216,17 @@ pub struct Scenario {
     pub output_interval_s: f64,
     pub aids: Vec<TrimVar>,
     pub rudders_deg: Option<Vec<f64>>,
+    pub start: Start,
+}
+
+impl Scenario {
+    /// The trim airspeed of a scenario that starts from a trim.
+    pub fn trim_speed(&self) -> Option<f64> {
+        match self.start {
+            Start::Trim { speed_m_s, .. } => Some(speed_m_s),
+            Start::Initial { .. } => None,
+        }
+    }
 }
 
 fn err(src: &Source, field: &str, msg: impl std::fmt::Display) -> InputError {
@@ -240,28 +296,60 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         input::read_source(&resolve(&spec.vehicle), &input::BUILTIN_VEHICLES, "vehicle")
             .map_err(|e| err(&src, "vehicle", e))?;
 
-    let speed = finite(&src, "trim.speed_m_s", spec.trim.speed_m_s)?;
-    if !(0.0..=input::MAX_SPEED_M_S).contains(&speed) {
-        return Err(err(
-            &src,
-            "trim.speed_m_s",
-            format!("must lie in 0..{} m/s", input::MAX_SPEED_M_S),
-        ));
-    }
-    finite(&src, "trim.climb_deg", spec.trim.climb_deg)?;
     let mut aids = Vec::new();
-    for (i, a) in spec.trim.aids.iter().enumerate() {
-        let axis = AidAxis::parse(a).ok_or_else(|| {
-            err(
+    let (start, speed) = match (&spec.trim, &spec.initial) {
+        (Some(_), Some(_)) => {
+            return Err(err(
                 &src,
-                &format!("trim.aids[{i}]"),
-                format!(
-                    "`{a}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"
-                ),
+                "initial",
+                "give either [trim] or [initial], not both",
+            ))
+        }
+        (None, None) => {
+            return Err(InputError(format!(
+                "{}: the scenario needs a [trim] or an [initial] block",
+                src.name
+            )))
+        }
+        (Some(t), None) => {
+            let speed = finite(&src, "trim.speed_m_s", t.speed_m_s)?;
+            if !(0.0..=input::MAX_SPEED_M_S).contains(&speed) {
+                return Err(err(
+                    &src,
+                    "trim.speed_m_s",
+                    format!("must lie in 0..{} m/s", input::MAX_SPEED_M_S),
+                ));
+            }
+            finite(&src, "trim.climb_deg", t.climb_deg)?;
+            if t.climb_deg.abs() >= 90.0 {
+                return Err(err(&src, "trim.climb_deg", "must lie in (-90, 90) deg"));
+            }
+            for (i, a) in t.aids.iter().enumerate() {
+                let axis = AidAxis::parse(a).ok_or_else(|| {
+                    err(
+                        &src,
+                        &format!("trim.aids[{i}]"),
+                        format!(
+                            "`{a}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"
+                        ),
+                    )
+                })?;
+                aids.push(TrimVar::Aid(axis));
+            }
+            (
+                Start::Trim {
+                    speed_m_s: speed,
+                    climb_rad: t.climb_deg.to_radians(),
+                },
+                speed,
             )
-        })?;
-        aids.push(TrimVar::Aid(axis));
-    }
+        }
+        (None, Some(ini)) => {
+            let (state, inputs) = initial_state(&src, ini)?;
+            let speed = state.velocity_m_s.norm();
+            (Start::Initial { state, inputs }, speed)
+        }
+    };
     if let Some(w) = spec.wind_ned_m_s {
         for (k, v) in w.iter().enumerate() {
             finite(&src, &format!("wind_ned_m_s[{k}]"), *v)?;
@@ -279,6 +367,13 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         None => None,
     };
 
+    if rudders_deg.is_some() && matches!(start, Start::Initial { .. }) {
+        return Err(err(
+            &src,
+            "initial",
+            "a [turn_sweep] scenario trims at each rudder angle: give [trim], not [initial]",
+        ));
+    }
     let duration = match (duration_override, spec.duration_s) {
         (Some(d), _) => {
             if !(d.is_finite() && d > 0.0) {
@@ -427,7 +522,60 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         output_interval_s,
         aids,
         rudders_deg,
+        start,
     })
+}
+
+/// The state and constant commands of an `[initial]` block, each field checked.
+fn initial_state(
+    src: &Source,
+    ini: &InitialSpec,
+) -> Result<(airship_core::State, airship_core::Inputs), InputError> {
+    let vec3 = |field: &str, v: [f64; 3], limit: f64| -> Result<[f64; 3], InputError> {
+        for (k, x) in v.iter().enumerate() {
+            let f = format!("initial.{field}[{k}]");
+            finite(src, &f, *x)?;
+            if x.abs() > limit {
+                return Err(err(src, &f, format!("must lie within +-{limit}, got {x}")));
+            }
+        }
+        Ok(v)
+    };
+    let v = vec3("velocity_m_s", ini.velocity_m_s, input::MAX_SPEED_M_S)?;
+    let w = vec3("rates_deg_s", ini.rates_deg_s, 360.0)?;
+    let a = vec3("attitude_deg", ini.attitude_deg, 360.0)?;
+    if a[1].abs() > 90.0 {
+        return Err(err(
+            src,
+            "initial.attitude_deg[1]",
+            format!("the pitch must lie within +-90 deg, got {}", a[1]),
+        ));
+    }
+    let p = vec3("position_ned_m", ini.position_ned_m, 1e7)?;
+    let scalar = |field: &str, x: f64, lo: f64, hi: f64| -> Result<f64, InputError> {
+        let f = format!("initial.{field}");
+        finite(src, &f, x)?;
+        if !(lo..=hi).contains(&x) {
+            return Err(err(src, &f, format!("must lie in {lo}..{hi}, got {x}")));
+        }
+        Ok(x)
+    };
+    let inputs = airship_core::Inputs {
+        elevator_rad: scalar("elevator_deg", ini.elevator_deg, -90.0, 90.0)?.to_radians(),
+        rudder_rad: scalar("rudder_deg", ini.rudder_deg, -90.0, 90.0)?.to_radians(),
+        aileron_rad: scalar("aileron_deg", ini.aileron_deg, -90.0, 90.0)?.to_radians(),
+        thrust_n: scalar("thrust_n", ini.thrust_n, 0.0, 1e9)?,
+        vectoring_rad: scalar("vectoring_deg", ini.vectoring_deg, -180.0, 180.0)?.to_radians(),
+        external: Default::default(),
+    };
+    let d = |x: f64| x.to_radians();
+    let state = airship_core::State {
+        velocity_m_s: nalgebra::Vector3::from(v),
+        omega_rad_s: nalgebra::Vector3::new(d(w[0]), d(w[1]), d(w[2])),
+        attitude: nalgebra::UnitQuaternion::from_euler_angles(d(a[0]), d(a[1]), d(a[2])),
+        position_ned_m: nalgebra::Vector3::from(p),
+    };
+    Ok((state, inputs))
 }
 
 /// Read a schedule CSV: header `time_s,<command>,...`, numeric rows, strictly increasing time.

@@ -292,6 +292,47 @@ impl std::fmt::Display for SweepError {
     }
 }
 
+impl std::error::Error for SweepError {}
+
+/// A sweep that went on past the speeds it could not trim.
+#[derive(Debug, Clone)]
+pub struct PartialSweep {
+    /// The speeds that were trimmed and analysed, ascending.
+    pub speeds: Vec<SpeedModes>,
+    /// The speeds that could not be trimmed, ascending, with why.
+    pub untrimmed: Vec<SweepError>,
+}
+
+/// As [`sweep`], but a speed that cannot be trimmed is reported in `untrimmed` and the others are
+/// analysed; modes are named and followed across the speeds that were trimmed.
+pub fn sweep_partial(m: &Model, speeds: &[f64]) -> PartialSweep {
+    let mut sorted: Vec<f64> = speeds.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted.dedup();
+    let mut trims = Vec::with_capacity(sorted.len());
+    let mut untrimmed = Vec::new();
+    let mut prev_trim: Option<TrimResult> = None;
+    for &v in &sorted {
+        let start = prev_trim.as_ref().filter(|p| {
+            v >= trim::HOVER_SPEED_M_S && p.state.velocity_m_s.norm() >= trim::HOVER_SPEED_M_S
+        });
+        match trim::level_with_fallback(m, v, start) {
+            Ok((tr, extra)) => {
+                prev_trim = Some(tr.clone());
+                trims.push((v, tr, extra));
+            }
+            Err(e) => untrimmed.push(SweepError {
+                speed_m_s: v,
+                message: e.to_string(),
+            }),
+        }
+    }
+    PartialSweep {
+        speeds: analyse(m, trims),
+        untrimmed,
+    }
+}
+
 /// Trim, linearise and analyse at each speed (m/s, any order). Results in ascending speed.
 /// Below 1 m/s the velocity scale of the nondimensionalisation is 1 m/s (u_e = 0 would divide by 0).
 ///
@@ -299,25 +340,25 @@ impl std::fmt::Display for SweepError {
 /// (the structure the paper describes), or else at the highest speed, and followed from there to
 /// higher and lower speeds.
 pub fn sweep(m: &Model, speeds: &[f64]) -> Result<Vec<SpeedModes>, SweepError> {
-    let mut sorted: Vec<f64> = speeds.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    sorted.dedup();
-    let l_ref = m.reference_length_m();
-    let mut lms = Vec::with_capacity(sorted.len());
-    let mut extras = Vec::with_capacity(sorted.len());
-    let mut prev_trim: Option<TrimResult> = None;
-    for &v in &sorted {
-        let start = prev_trim.as_ref().filter(|p| {
-            v >= trim::HOVER_SPEED_M_S && p.state.velocity_m_s.norm() >= trim::HOVER_SPEED_M_S
-        });
-        let (tr, extra) = trim::level_with_fallback(m, v, start).map_err(|e| SweepError {
-            speed_m_s: v,
-            message: e.to_string(),
-        })?;
-        lms.push(linear::linearize(m, &tr, linear::RELATIVE_STEP));
-        extras.push(extra);
-        prev_trim = Some(tr);
+    let r = sweep_partial(m, speeds);
+    match r.untrimmed.into_iter().next() {
+        Some(e) => Err(e),
+        None => Ok(r.speeds),
     }
+}
+
+/// Linearise and analyse trimmed points (ascending speed), naming and following the modes.
+fn analyse(m: &Model, trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>) -> Vec<SpeedModes> {
+    if trims.is_empty() {
+        return Vec::new();
+    }
+    let l_ref = m.reference_length_m();
+    let sorted: Vec<f64> = trims.iter().map(|t| t.0).collect();
+    let lms: Vec<_> = trims
+        .iter()
+        .map(|t| linear::linearize(m, &t.1, linear::RELATIVE_STEP))
+        .collect();
+    let extras: Vec<_> = trims.into_iter().map(|t| t.2).collect();
     let n = sorted.len();
     let mut per_block: Vec<Vec<Vec<Slot>>> = Vec::new();
     for block in [Block::Longitudinal, Block::Lateral] {
@@ -360,7 +401,7 @@ pub fn sweep(m: &Model, speeds: &[f64]) -> Result<Vec<SpeedModes>, SweepError> {
         }
         per_block.push(slots.into_iter().map(|s| s.expect("tracked")).collect());
     }
-    Ok((0..n)
+    (0..n)
         .map(|k| {
             let mut modes = to_modes(Block::Longitudinal, &per_block[0][k]);
             modes.extend(to_modes(Block::Lateral, &per_block[1][k]));
@@ -373,5 +414,5 @@ pub fn sweep(m: &Model, speeds: &[f64]) -> Result<Vec<SpeedModes>, SweepError> {
                 modes,
             }
         })
-        .collect())
+        .collect()
 }

@@ -86,32 +86,110 @@ pub struct TrimRequest {
 /// authority, so thrust magnitude and vectoring balance the static heaviness instead.
 pub const HOVER_SPEED_M_S: f64 = 0.5;
 
-/// The unknowns of a trim in forward flight.
-fn forward_flight_unknowns() -> Vec<TrimVar> {
-    vec![
-        TrimVar::Alpha,
-        TrimVar::Beta,
-        TrimVar::Theta,
-        TrimVar::Phi,
-        TrimVar::Thrust,
-        TrimVar::Elevator,
-        TrimVar::Rudder,
-    ]
+/// The unknowns of a trim in forward flight: incidence, sideslip, pitch, roll, then the controls
+/// that exist on this vehicle. A vehicle without thrust gets an explicitly named axial force aid in
+/// place of the thrust (the paper starts its simulations with "some control force and moment").
+fn forward_flight_unknowns(m: &Model) -> Vec<TrimVar> {
+    let mut v = vec![TrimVar::Alpha, TrimVar::Beta, TrimVar::Theta, TrimVar::Phi];
+    if has_thrust(m) {
+        v.push(TrimVar::Thrust);
+    } else {
+        v.push(TrimVar::Aid(AidAxis::ForceX));
+    }
+    for c in [TrimVar::Elevator, TrimVar::Rudder] {
+        if control_limit(m, c) > 0.0 {
+            v.push(c);
+        }
+    }
+    v
+}
+
+/// Whether any thruster can push.
+pub fn has_thrust(m: &Model) -> bool {
+    m.thrusters
+        .iter()
+        .any(|t| t.max_thrust_n > 0.0 && t.share > 0.0)
+}
+
+/// The largest useful command of a surface channel (rad): beyond it every flap it drives is at its
+/// deflection limit. Zero when no flap responds to the channel.
+pub fn control_limit(m: &Model, v: TrimVar) -> f64 {
+    m.fins
+        .iter()
+        .filter_map(|f| f.flap.as_ref())
+        .map(|f| {
+            let g = match v {
+                TrimVar::Elevator => f.gains.elevator,
+                TrimVar::Rudder => f.gains.rudder,
+                TrimVar::Aileron => f.gains.aileron,
+                _ => 0.0,
+            };
+            if g == 0.0 {
+                0.0
+            } else {
+                f.max_deflection_rad / g.abs()
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The largest useful total thrust command (N): beyond it every thruster is at its maximum.
+pub fn thrust_limit(m: &Model) -> f64 {
+    m.thrusters
+        .iter()
+        .filter(|t| t.share > 0.0)
+        .map(|t| t.max_thrust_n / t.share)
+        .fold(0.0, f64::max)
+}
+
+/// Bounds of a trim unknown: the controls within what they can do (thrust 0..max, vectoring
+/// within the thrusters' range, surfaces within [`control_limit`]), angles within +-90 deg (a trim
+/// beyond the stall angle is caught by [`TrimResult::implausibility`]), aids unbounded.
+pub fn bounds(m: &Model, v: TrimVar) -> (f64, f64) {
+    use std::f64::consts::FRAC_PI_2;
+    match v {
+        TrimVar::Alpha | TrimVar::Beta | TrimVar::Theta | TrimVar::Phi => (-FRAC_PI_2, FRAC_PI_2),
+        TrimVar::Thrust => (0.0, thrust_limit(m)),
+        TrimVar::Vectoring => {
+            let lo = m
+                .thrusters
+                .iter()
+                .map(|t| t.vector_min_rad)
+                .fold(f64::INFINITY, f64::min);
+            let hi = m
+                .thrusters
+                .iter()
+                .map(|t| t.vector_max_rad)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if lo <= hi {
+                (lo, hi)
+            } else {
+                (0.0, 0.0)
+            }
+        }
+        TrimVar::Elevator | TrimVar::Rudder | TrimVar::Aileron => {
+            let l = control_limit(m, v);
+            (-l, l)
+        }
+        TrimVar::TurnRate => (-1.0, 1.0),
+        TrimVar::Aid(_) => (f64::NEG_INFINITY, f64::INFINITY),
+    }
 }
 
 impl TrimRequest {
     /// Steady straight level flight at a speed. In forward flight the unknowns are incidence,
-    /// sideslip, pitch, roll, thrust, elevator and rudder; at hover they are pitch, roll, thrust and
-    /// vectoring, starting from the thrust that carries the static heaviness straight up (or down).
+    /// sideslip, pitch, roll, thrust (or an axial aid without thrusters), elevator and rudder; at
+    /// hover they are pitch, roll, thrust and vectoring, starting from the thrust that carries the
+    /// static heaviness straight up (or down).
     pub fn level(m: &Model, speed_m_s: f64) -> TrimRequest {
         let mut req = TrimRequest {
             speed_m_s,
             climb_rad: 0.0,
             turn_rate_rad_s: 0.0,
             inputs: Inputs::default(),
-            free: forward_flight_unknowns(),
+            free: forward_flight_unknowns(m),
         };
-        if speed_m_s < HOVER_SPEED_M_S {
+        if speed_m_s < HOVER_SPEED_M_S && has_thrust(m) {
             let heaviness_n = (m.mass_kg - m.displaced_air_kg()) * m.g;
             req.free = vec![
                 TrimVar::Alpha,
@@ -154,9 +232,55 @@ pub struct TrimResult {
     pub iterations: usize,
 }
 
+/// The largest pitch or roll attitude of a trim that is not called implausible (rad): 45 deg.
+pub const PLAUSIBLE_ATTITUDE_RAD: f64 = std::f64::consts::FRAC_PI_4;
+
+/// Incidence limit of a vehicle without fins (rad): beyond it the hull's crossflow model is far
+/// from its data (an estimate; the paper's Akron comparison, Fig. 13, reaches 20 deg).
+pub const PLAUSIBLE_HULL_INCIDENCE_RAD: f64 = 0.35;
+
 impl TrimResult {
     pub fn max_residual(&self) -> f64 {
         self.residual.iter().fold(0.0, |a, r| a.max(r.abs()))
+    }
+
+    /// Why this trim is not a credible flight condition, if it is not: an incidence or sideslip
+    /// beyond the fins' smallest stall angle (in forward flight), or a pitch or roll attitude
+    /// beyond [`PLAUSIBLE_ATTITUDE_RAD`].
+    pub fn implausibility(&self, m: &Model) -> Option<String> {
+        let stall = m
+            .fins
+            .iter()
+            .map(|f| f.aero.stall_rad)
+            .fold(f64::INFINITY, f64::min);
+        let (limit, what) = if stall.is_finite() {
+            (stall, "the fins' stall angle")
+        } else {
+            (PLAUSIBLE_HULL_INCIDENCE_RAD, "the hull model's range")
+        };
+        let moving = self.state.velocity_m_s.norm() >= HOVER_SPEED_M_S;
+        for (name, v) in [
+            ("incidence alpha", self.alpha_rad),
+            ("sideslip beta", self.beta_rad),
+        ] {
+            if moving && v.abs() > limit + 1e-9 {
+                return Some(format!(
+                    "{name} {:.1} deg is beyond {what} ({:.1} deg)",
+                    v.to_degrees(),
+                    limit.to_degrees()
+                ));
+            }
+        }
+        for (name, v) in [("pitch", self.theta_rad), ("roll", self.phi_rad)] {
+            if v.abs() > PLAUSIBLE_ATTITUDE_RAD {
+                return Some(format!(
+                    "{name} attitude {:.1} deg is beyond {:.0} deg",
+                    v.to_degrees(),
+                    PLAUSIBLE_ATTITUDE_RAD.to_degrees()
+                ));
+            }
+        }
+        None
     }
 }
 
@@ -166,21 +290,47 @@ pub struct TrimError {
     pub equation: &'static str,
     pub residual: f64,
     pub best: Box<TrimResult>,
+    /// Set when every trim that closed was at an implausible attitude: why.
+    pub reason: Option<String>,
+}
+
+impl TrimError {
+    /// The aid that would close the equation that does not close (`force_x` for the axial
+    /// equation, ...), if it is one of the six force and moment equations.
+    pub fn closing_aid(&self) -> Option<AidAxis> {
+        EQUATIONS
+            .iter()
+            .position(|e| *e == self.equation)
+            .and_then(|i| AidAxis::ALL.get(i).copied())
+    }
 }
 
 impl std::fmt::Display for TrimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(why) = &self.reason {
+            return if self.equation == "plausibility" {
+                write!(
+                    f,
+                    "no plausible trim found: the only trims that close are at implausible attitudes ({why})"
+                )
+            } else {
+                write!(f, "no trim: {why}")
+            };
+        }
         write!(
             f,
             "no trim found: the {} equation does not close (scaled residual {:.3e}); controls at the best point: \
-             thrust {:.1} N, elevator {:.2} deg, rudder {:.2} deg. If the controls are at their limits, \
-             allow an explicit trim aid (e.g. --trim-aid force_z,moment_y)",
+             thrust {:.1} N, elevator {:.2} deg, rudder {:.2} deg",
             self.equation,
             self.residual,
             self.best.inputs.thrust_n,
             self.best.inputs.elevator_rad.to_degrees(),
             self.best.inputs.rudder_rad.to_degrees()
-        )
+        )?;
+        if let Some(a) = self.closing_aid() {
+            write!(f, "; an explicit {} trim aid would close it", a.name())?;
+        }
+        Ok(())
     }
 }
 
@@ -274,18 +424,38 @@ impl Problem<'_> {
     }
 }
 
-/// Solve a trim request from the default start: the fixed inputs as given, every other unknown
-/// zero except pitch, which starts at the climb angle.
+/// Solve a trim request ([`trim_robust`] without a given start).
 pub fn trim(m: &Model, req: &TrimRequest) -> Result<TrimResult, TrimError> {
-    trim_from(m, req, None)
+    trim_robust(m, req, None)
 }
 
-/// As [`trim`], starting from a previous result (continuation).
+/// One Levenberg-Marquardt solve from one start: a previous result (continuation), or without it
+/// the fixed inputs as given and every other unknown zero except pitch, which starts at the climb
+/// angle. Every unknown stays within its [`bounds`].
 pub fn trim_from(
     m: &Model,
     req: &TrimRequest,
     start: Option<&TrimResult>,
 ) -> Result<TrimResult, TrimError> {
+    if !(req.speed_m_s.is_finite() && req.climb_rad.is_finite() && req.turn_rate_rad_s.is_finite())
+    {
+        return Err(TrimError {
+            equation: "flight path (climb angle)",
+            residual: f64::INFINITY,
+            best: Box::new(TrimResult {
+                state: State::rest(),
+                inputs: req.inputs,
+                alpha_rad: 0.0,
+                beta_rad: 0.0,
+                theta_rad: 0.0,
+                phi_rad: 0.0,
+                turn_rate_rad_s: 0.0,
+                residual: [f64::INFINITY; 7],
+                iterations: 0,
+            }),
+            reason: Some("the requested speed, climb or turn rate is not a finite number".into()),
+        });
+    }
     let g = m.g.max(1e-3);
     let mut p = Problem {
         m,
@@ -324,6 +494,19 @@ pub fn trim_from(
             x / s
         })
         .collect();
+    // Bounds in scaled units; the start is put inside them.
+    let (lo, hi): (Vec<f64>, Vec<f64>) = req
+        .free
+        .iter()
+        .zip(&p.scales)
+        .map(|(v, sc)| {
+            let (l, h) = bounds(m, *v);
+            (l / sc, h / sc)
+        })
+        .unzip();
+    for k in 0..n {
+        z[k] = z[k].clamp(lo[k], hi[k]);
+    }
     let norm2 = |r: &[f64; 7]| r.iter().map(|v| v * v).sum::<f64>();
     let mut r = p.residual(&z);
     let mut lambda = 1e-3;
@@ -334,31 +517,53 @@ pub fn trim_from(
             break;
         }
         iterations += 1;
+        // Central differences, one-sided at a bound so the model is never evaluated outside it.
         let mut jac = DMatrix::<f64>::zeros(7, n);
         for k in 0..n {
             let mut zp = z.clone();
             let mut zm = z.clone();
-            zp[k] += h;
-            zm[k] -= h;
+            zp[k] = (z[k] + h).min(hi[k]);
+            zm[k] = (z[k] - h).max(lo[k]);
+            let d = zp[k] - zm[k];
+            if d <= 0.0 {
+                continue;
+            }
             let (rp, rm) = (p.residual(&zp), p.residual(&zm));
             for i in 0..7 {
-                jac[(i, k)] = (rp[i] - rm[i]) / (2.0 * h);
+                jac[(i, k)] = (rp[i] - rm[i]) / d;
             }
         }
         let rv = DVector::from_row_slice(&r);
+        let grad = jac.transpose() * &rv;
+        // Projected Levenberg-Marquardt: an unknown at a bound whose descent direction points out
+        // of the box is held there (its column dropped) for this step.
+        let active: Vec<bool> = (0..n)
+            .map(|k| (z[k] <= lo[k] && grad[k] > 0.0) || (z[k] >= hi[k] && grad[k] < 0.0))
+            .collect();
+        for k in 0..n {
+            if active[k] {
+                jac.column_mut(k).fill(0.0);
+            }
+        }
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * rv;
         let mut improved = false;
         for _ in 0..30 {
             let mut a = jtj.clone();
             for k in 0..n {
-                a[(k, k)] += lambda * (jtj[(k, k)] + 1e-12);
+                a[(k, k)] += if active[k] {
+                    1.0
+                } else {
+                    lambda * (jtj[(k, k)] + 1e-12)
+                };
             }
             let Some(step) = a.lu().solve(&(-&jtr)) else {
                 lambda *= 10.0;
                 continue;
             };
-            let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+            let zn: Vec<f64> = (0..n)
+                .map(|k| (z[k] + step[k]).clamp(lo[k], hi[k]))
+                .collect();
             let rn = p.residual(&zn);
             if rn.iter().all(|v| v.is_finite()) && norm2(&rn) < norm2(&r) {
                 z = zn;
@@ -373,9 +578,7 @@ pub fn trim_from(
             break;
         }
     }
-    let (state, mut inputs, [alpha, beta, theta, phi, turn]) = p.build(&z);
-    // Negative thrust acts as zero in the model (thrusters clamp at 0): report what acts.
-    inputs.thrust_n = inputs.thrust_n.max(0.0);
+    let (state, inputs, [alpha, beta, theta, phi, turn]) = p.build(&z);
     let result = TrimResult {
         state,
         inputs,
@@ -399,6 +602,7 @@ pub fn trim_from(
             equation: EQUATIONS[worst],
             residual: value,
             best: Box::new(result),
+            reason: None,
         });
     }
     Ok(result)
@@ -406,8 +610,8 @@ pub fn trim_from(
 
 /// Steady turn at a fixed rudder angle: the turn rate is an unknown, speed held by thrust
 /// (the steady state of the paper's Fig. 16).
-pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
-    let mut free = forward_flight_unknowns();
+pub fn steady_turn_request(m: &Model, speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
+    let mut free = forward_flight_unknowns(m);
     // The rudder is given; the turn rate is what it produces.
     free.retain(|v| *v != TrimVar::Rudder);
     free.push(TrimVar::TurnRate);
@@ -420,6 +624,75 @@ pub fn steady_turn_request(speed_m_s: f64, rudder_rad: f64) -> TrimRequest {
             ..Inputs::default()
         },
         free,
+    }
+}
+
+/// Starting points tried after the given one: level with the request's controls, then small
+/// incidences either way with thrust at a quarter, a half and all of its range. (Only the fields
+/// [`trim_from`] reads as a start are set.)
+fn seeds(m: &Model, req: &TrimRequest) -> Vec<TrimResult> {
+    let t_max = thrust_limit(m);
+    let mut out = Vec::new();
+    for (alpha, thrust) in [
+        (0.0, req.inputs.thrust_n),
+        (0.05, 0.25 * t_max),
+        (-0.05, 0.25 * t_max),
+        (0.0, 0.5 * t_max),
+        (0.1, t_max),
+        (-0.1, t_max),
+    ] {
+        out.push(TrimResult {
+            state: State::rest(),
+            inputs: Inputs {
+                thrust_n: thrust,
+                ..req.inputs
+            },
+            alpha_rad: alpha,
+            beta_rad: 0.0,
+            theta_rad: req.climb_rad + alpha,
+            phi_rad: 0.0,
+            turn_rate_rad_s: req.turn_rate_rad_s,
+            residual: [0.0; 7],
+            iterations: 0,
+        });
+    }
+    out
+}
+
+/// Solve a trim request robustly: from `start` if given, then from the default start, then from
+/// several other starting points ([`seeds`]). The first plausible trim is returned; a trim that
+/// closes only at an implausible attitude ([`TrimResult::implausibility`]) is returned only if no
+/// start gives a plausible one (the caller must report it); otherwise the error of the start that
+/// came closest.
+pub fn trim_robust(
+    m: &Model,
+    req: &TrimRequest,
+    start: Option<&TrimResult>,
+) -> Result<TrimResult, TrimError> {
+    let mut implausible: Option<TrimResult> = None;
+    let mut best_err: Option<TrimError> = None;
+    let seeds = seeds(m, req);
+    let starts = start
+        .into_iter()
+        .map(Some)
+        .chain(std::iter::once(None))
+        .chain(seeds.iter().map(Some));
+    for st in starts {
+        match trim_from(m, req, st) {
+            Ok(r) if r.implausibility(m).is_none() => return Ok(r),
+            Ok(r) => {
+                implausible.get_or_insert(r);
+            }
+            Err(e) => {
+                if best_err.as_ref().is_none_or(|b| e.residual < b.residual) {
+                    best_err = Some(e);
+                }
+            }
+        }
+    }
+    match implausible {
+        Some(r) => Ok(r),
+        None => Err(best_err.expect("at least one start was tried")),
     }
 }
 
@@ -442,7 +715,7 @@ pub fn steady_turn_sweep(
         } else {
             last_neg.as_ref().or(last_pos.as_ref())
         };
-        let r = trim_from(m, &steady_turn_request(speed_m_s, d), prev);
+        let r = with_fallback(m, &steady_turn_request(m, speed_m_s, d), prev).map(|(r, _)| r);
         if let Ok(ok) = &r {
             if d >= 0.0 {
                 last_pos = Some(ok.clone());
@@ -458,45 +731,75 @@ pub fn steady_turn_sweep(
         .collect()
 }
 
-/// Level trim that, where the elevator has no authority (e.g. near the speed where the
-/// CG-below-CV pendulum reverses the elevator's steady effect), first frees the thrust vectoring
-/// and then, as the paper does, adds an explicit pitch and heave trim aid. Returns the result and
-/// the unknowns that had to be added (empty when the plain level trim closed).
+/// Level trim that, where the controls cannot close it, frees more unknowns in turn, as the paper
+/// does with its "control force and moment": first the thrust vectoring; then, for a vehicle whose
+/// thrust cannot close the axial equation (beyond its top speed, or without thrusters), an axial
+/// force aid; then a heave force and pitching moment aid as well. Each stage is solved by
+/// [`trim_robust`]. A trim at an implausible attitude is not accepted while a later stage may give a
+/// plausible one; if none does, the error says so. Returns the result and the unknowns that had to
+/// be added (empty when the plain level trim closed).
 pub fn level_with_fallback(
     m: &Model,
     speed_m_s: f64,
     start: Option<&TrimResult>,
 ) -> Result<(TrimResult, Vec<TrimVar>), TrimError> {
-    let base = TrimRequest::level(m, speed_m_s);
-    let extras: [&[TrimVar]; 3] = [
+    with_fallback(m, &TrimRequest::level(m, speed_m_s), start)
+}
+
+/// Any trim request with the fallback stages of [`level_with_fallback`].
+pub fn with_fallback(
+    m: &Model,
+    base: &TrimRequest,
+    start: Option<&TrimResult>,
+) -> Result<(TrimResult, Vec<TrimVar>), TrimError> {
+    let x = TrimVar::Aid(AidAxis::ForceX);
+    let stages: [&[TrimVar]; 5] = [
         &[],
         &[TrimVar::Vectoring],
+        &[x],
+        &[TrimVar::Vectoring, x],
         &[
             TrimVar::Vectoring,
+            x,
             TrimVar::Aid(AidAxis::ForceZ),
             TrimVar::Aid(AidAxis::MomentY),
         ],
     ];
-    let mut last = None;
-    for extra in extras {
-        if base.free.contains(&TrimVar::Vectoring)
-            && extra.contains(&TrimVar::Vectoring)
-            && extra.len() == 1
-        {
+    let mut tried: Vec<Vec<TrimVar>> = Vec::new();
+    let mut last_err = None;
+    let mut implausible: Option<(TrimResult, Vec<TrimVar>, String)> = None;
+    for extra in stages {
+        let mut req = base.clone();
+        let mut added = Vec::new();
+        for v in extra {
+            let useless = *v == TrimVar::Vectoring && bounds(m, *v).0 >= bounds(m, *v).1;
+            if !req.free.contains(v) && !useless {
+                req.free.push(*v);
+                added.push(*v);
+            }
+        }
+        if tried.contains(&req.free) {
             continue;
         }
-        let mut req = base.clone();
-        for v in extra {
-            if !req.free.contains(v) {
-                req.free.push(*v);
-            }
-        }
-        for st in [start, None] {
-            match trim_from(m, &req, st) {
-                Ok(r) => return Ok((r, extra.to_vec())),
-                Err(e) => last = Some(e),
-            }
+        tried.push(req.free.clone());
+        match trim_robust(m, &req, start) {
+            Ok(r) => match r.implausibility(m) {
+                None => return Ok((r, added)),
+                Some(why) => {
+                    implausible.get_or_insert((r, added, why));
+                }
+            },
+            Err(e) => last_err = Some(e),
         }
     }
-    Err(last.expect("tried"))
+    Err(match (implausible, last_err) {
+        (Some((r, _, why)), _) => TrimError {
+            equation: "plausibility",
+            residual: r.max_residual(),
+            best: Box::new(r),
+            reason: Some(why),
+        },
+        (None, Some(e)) => e,
+        (None, None) => unreachable!("at least the plain level trim was tried"),
+    })
 }

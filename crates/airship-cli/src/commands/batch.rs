@@ -136,23 +136,18 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
         spec.environment.wind_ned_m_s = w;
     }
     let m = Model::new(&spec).map_err(|e| e.to_string())?;
-    let tr = crate::commands::flight::trim_level(
-        &m,
-        sc.spec.trim.speed_m_s,
-        sc.spec.trim.climb_deg.to_radians(),
-        &sc.aids,
-    )
-    .map_err(|e| e.to_string())?;
-    r.trim_thrust_n = tr.inputs.thrust_n;
-    r.trim_elevator_deg = tr.inputs.elevator_rad.to_degrees();
+    let (start, base) =
+        crate::commands::flight::initial_condition(&m, sc).map_err(|e| e.to_string())?;
+    r.trim_thrust_n = base.thrust_n;
+    r.trim_elevator_deg = base.elevator_rad.to_degrees();
     let plan = sim::InputPlan {
-        base: tr.inputs,
+        base,
         ..sc.plan.clone()
     };
-    let mut last: State = tr.state;
+    let mut last: State = start;
     sim::simulate(
         &m,
-        &tr.state,
+        &start,
         &plan,
         sc.integrator,
         sc.duration_s,

@@ -12,6 +12,36 @@ use serde_json::{json, Value};
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
+/// A trim failure as the CLI words it: the core's message plus the flag that adds the aid.
+pub fn trim_error(e: &trim::TrimError) -> String {
+    match (e.reason.is_none(), e.closing_aid()) {
+        (true, Some(a)) => format!("{e} (--trim-aid {})", a.name()),
+        _ => e.to_string(),
+    }
+}
+
+/// The trim aids a trim applies (non-zero external force and moment), as "force_x = 12.3 N, ...".
+pub fn aid_summary(r: &TrimResult) -> Option<String> {
+    let ext = r.inputs.external.to_vector();
+    let parts: Vec<String> = trim::AidAxis::ALL
+        .iter()
+        .filter(|a| ext[a.index()] != 0.0)
+        .map(|a| format!("{} = {:.4} {}", a.name(), ext[a.index()], a.unit()))
+        .collect();
+    (!parts.is_empty()).then(|| parts.join(", "))
+}
+
+/// Print to stderr what a reader of a trim must know: the aids it applies and whether its attitude
+/// is implausible.
+pub fn report_trim(m: &Model, context: &str, r: &TrimResult) {
+    if let Some(a) = aid_summary(r) {
+        eprintln!("note: {context}: the trim applies an explicit trim aid: {a}");
+    }
+    if let Some(w) = r.implausibility(m) {
+        eprintln!("warning: {context}: implausible trim: {w}");
+    }
+}
+
 /// Trim in level flight (or a climb), with optional explicit aids.
 pub fn trim_level(
     m: &Model,
@@ -21,11 +51,24 @@ pub fn trim_level(
 ) -> Result<TrimResult, InputError> {
     let mut req = TrimRequest::level(m, speed);
     req.climb_rad = climb_rad;
-    req.free.extend_from_slice(aids);
-    trim::trim(m, &req).map_err(|e| InputError(format!("trim at {speed} m/s: {e}")))
+    for a in aids {
+        if !req.free.contains(a) {
+            req.free.push(*a);
+        }
+    }
+    trim::trim(m, &req).map_err(|e| InputError(format!("trim at {speed} m/s: {}", trim_error(&e))))
 }
 
 pub fn trim_json(r: &TrimResult) -> Value {
+    trim_json_with(r, None)
+}
+
+/// [`trim_json`] with the model's plausibility verdict as `warnings` (a list, empty when none).
+pub fn trim_json_checked(m: &Model, r: &TrimResult) -> Value {
+    trim_json_with(r, Some(m))
+}
+
+fn trim_json_with(r: &TrimResult, m: Option<&Model>) -> Value {
     let s = &r.state;
     let ext = r.inputs.external.to_vector();
     let aids: serde_json::Map<String, Value> = trim::AidAxis::ALL
@@ -61,6 +104,7 @@ pub fn trim_json(r: &TrimResult) -> Value {
             "aileron_deg": r.inputs.aileron_rad.to_degrees(),
         },
         "trim_aids": aids,
+        "warnings": m.and_then(|m| r.implausibility(m)).into_iter().collect::<Vec<_>>(),
         "residual": residual,
         "residual_max": r.max_residual(),
         "iterations": r.iterations,
@@ -90,11 +134,13 @@ pub fn trim_cmd(
         req.free.extend_from_slice(aids);
         trim::trim(m, &req).map_err(|e| {
             InputError(format!(
-                "trim at {speed} m/s turning at {turn_rate_deg_s} deg/s: {e}"
+                "trim at {speed} m/s turning at {turn_rate_deg_s} deg/s: {}",
+                trim_error(&e)
             ))
         })?
     };
-    let mut v = trim_json(&r);
+    report_trim(m, &format!("trim at {speed} m/s"), &r);
+    let mut v = trim_json_checked(m, &r);
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
@@ -138,8 +184,9 @@ pub fn turn_sweep(m: &Model, speed: f64, rudders_deg: &[f64]) -> Vec<TurnPoint> 
         .into_iter()
         .zip(rudders_deg)
         .map(|(r, &d)| {
-            if let Err(e) = &r {
-                eprintln!("warning: rudder {d} deg: {e}");
+            match &r {
+                Err(e) => eprintln!("warning: rudder {d} deg: {}", trim_error(e)),
+                Ok(t) => report_trim(m, &format!("rudder {d} deg"), t),
             }
             TurnPoint {
                 rudder_deg: d,
@@ -168,6 +215,7 @@ pub fn turn_json(speed: f64, pts: &[TurnPoint]) -> Value {
         "sideslip_deg": col(&|r| r.beta_rad.to_degrees()),
         "thrust_n": col(&|r| r.inputs.thrust_n),
         "elevator_deg": col(&|r| r.inputs.elevator_rad.to_degrees()),
+        "trim_aids": pts.iter().map(|p| p.result.as_ref().map(|r| trim_json(r)["trim_aids"].clone()).unwrap_or(Value::Null)).collect::<Vec<_>>(),
     })
 }
 
@@ -274,7 +322,18 @@ pub fn turn_cmd(
             trim::HOVER_SPEED_M_S
         )));
     }
+    if trim::control_limit(m, TrimVar::Rudder) == 0.0 {
+        eprintln!(
+            "note: no flap of {} responds to the rudder: every steady turn is straight flight",
+            m.spec.name
+        );
+    }
     let pts = turn_sweep(m, speed, rudders_deg);
+    if pts.iter().all(|p| p.result.is_none()) {
+        return Err(InputError(format!(
+            "no steady turn could be trimmed at {speed} m/s for any rudder angle (each is reported above)"
+        )));
+    }
     let files = turn_outputs(out, speed, &pts)?;
     let mut v = turn_json(speed, &pts);
     v["files"] = files_json(&files);
@@ -453,12 +512,28 @@ fn state_json(s: &State) -> Value {
     })
 }
 
+/// The state a time scenario starts from and the commands it holds there: its trim (reported
+/// like every trim), or its `[initial]` block.
+pub fn initial_condition(m: &Model, sc: &Scenario) -> Result<(State, Inputs), InputError> {
+    match &sc.start {
+        scenario::Start::Trim {
+            speed_m_s,
+            climb_rad,
+        } => {
+            let tr = trim_level(m, *speed_m_s, *climb_rad, &sc.aids)?;
+            report_trim(m, &format!("scenario {}", sc.spec.name), &tr);
+            Ok((tr.state, tr.inputs))
+        }
+        scenario::Start::Initial { state, inputs } => Ok((*state, *inputs)),
+    }
+}
+
 pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<(), InputError> {
     let mut sc = scenario::load(arg, opts.duration_s)?;
     apply_options(&mut sc, opts)?;
     let m = load_model(&sc)?;
-    let speed = sc.spec.trim.speed_m_s;
     if let Some(rudders) = &sc.rudders_deg {
+        let speed = sc.trim_speed().expect("a turn sweep starts from [trim]");
         let pts = turn_sweep(&m, speed, rudders);
         let files = turn_outputs(out, speed, &pts)?;
         println!(
@@ -471,11 +546,11 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
         print!("{}", wrote(&files));
         return Ok(());
     }
-    let tr = trim_level(&m, speed, sc.spec.trim.climb_deg.to_radians(), &sc.aids)?;
-    sc.plan.base = tr.inputs;
+    let (start, base) = initial_condition(&m, &sc)?;
+    sc.plan.base = base;
     if opts.no_output {
         let t0 = std::time::Instant::now();
-        let (last, stats) = sim::fly(&m, &tr.state, &sc.plan, sc.integrator, sc.duration_s)
+        let (last, stats) = sim::fly(&m, &start, &sc.plan, sc.integrator, sc.duration_s)
             .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
         let wall = t0.elapsed().as_secs_f64();
         let v = json!({
@@ -499,7 +574,7 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
         std::io::stderr().is_terminal() && sc.duration_s / sc.output_interval_s.min(0.01) > 2e5;
     let (stats, rows) = record_csv(
         &m,
-        &tr.state,
+        &start,
         &sc.plan,
         sc.integrator,
         sc.duration_s,
@@ -521,9 +596,16 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
         "response",
         &response_figure(&sc, &m, &rows),
     )?);
+    let from = match sc.trim_speed() {
+        Some(v) => format!("trim at {v} m/s"),
+        None => format!(
+            "start from [initial] at {:.3} m/s",
+            start.velocity_m_s.norm()
+        ),
+    };
     println!(
-        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), trim at {} m/s: thrust {:.1} N, elevator {:.3} deg",
-        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, speed, tr.inputs.thrust_n, tr.inputs.elevator_rad.to_degrees()
+        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), {from}: thrust {:.1} N, elevator {:.3} deg",
+        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, base.thrust_n, base.elevator_rad.to_degrees()
     );
     print!("{}", wrote(&files));
     Ok(())

@@ -13,8 +13,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
-    let (tr, extra) = trim::level_with_fallback(m, speed, None)
-        .map_err(|e| InputError(format!("trim at {speed} m/s: {e}")))?;
+    let (tr, extra) = trim::level_with_fallback(m, speed, None).map_err(|e| {
+        InputError(format!(
+            "trim at {speed} m/s: {}",
+            crate::commands::flight::trim_error(&e)
+        ))
+    })?;
+    crate::commands::flight::report_trim(m, &format!("trim at {speed} m/s"), &tr);
     let lm = linear::linearize(m, &tr, linear::RELATIVE_STEP);
     if !(lm.a.iter().all(|v| v.is_finite()) && lm.b.iter().all(|v| v.is_finite())) {
         return Err(InputError(format!(
@@ -43,6 +48,7 @@ fn linear_json(lm: &LinearModel, speed: f64, extra: &[trim::TrimVar]) -> Value {
         "outputs": STATES, "output_units": STATE_UNITS,
         "A": matrix_json(&lm.a), "B": matrix_json(&lm.b), "C": matrix_json(&lm.c), "D": matrix_json(&lm.d),
         "trim": crate::commands::flight::trim_json(&lm.trim),
+        "trim_aids": crate::commands::flight::trim_json(&lm.trim)["trim_aids"].clone(),
         "trim_extra_unknowns": extra_names(extra),
         "block_coupling": {"longitudinal_rows_lateral_columns": lf, "lateral_rows_longitudinal_columns": lt},
         "finite_difference": {"relative_step": linear::RELATIVE_STEP, "state_steps": lm.state_steps, "input_steps": lm.input_steps},
@@ -136,6 +142,9 @@ pub fn linearize_cmd(
                 extra_names(&extra).join(", ")
             );
         }
+        if let Some(a) = crate::commands::flight::aid_summary(&lm.trim) {
+            s += &format!("trim aids: {a}\n");
+        }
         s += "A =\n";
         s += &crate::output::matrix_text(&lm.a, "  ");
         s += "B =\n";
@@ -176,7 +185,24 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
             crate::input::MAX_SPEED_M_S
         )));
     }
-    let r = modes::sweep(m, speeds).map_err(|e| InputError(format!("mode sweep: {e}")))?;
+    let sweep = modes::sweep_partial(m, speeds);
+    for e in &sweep.untrimmed {
+        eprintln!("warning: mode sweep: {e} (speed skipped)");
+    }
+    let r = sweep.speeds;
+    if r.is_empty() {
+        return Err(InputError(
+            "mode sweep: no speed of the sweep could be trimmed (each is reported above)".into(),
+        ));
+    }
+    for sp in &r {
+        if let Some(a) = crate::commands::flight::aid_summary(&sp.trim) {
+            eprintln!(
+                "note: trim at {} m/s applies an explicit trim aid: {a}",
+                sp.speed_m_s
+            );
+        }
+    }
     let files = mode_plots(out, m, &r)?;
     let v = json!({
         "vehicle": m.spec.name,
@@ -184,9 +210,11 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
         "speeds": r.iter().map(|s| json!({
             "speed_m_s": s.speed_m_s,
             "trim_extra_unknowns": extra_names(&s.trim_extra_unknowns),
+            "trim_aids": crate::commands::flight::trim_json(&s.trim)["trim_aids"].clone(),
             "block_coupling": [s.coupling.0, s.coupling.1],
             "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
+        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.message})).collect::<Vec<_>>(),
         "files": files_json(&files),
     });
     emit(as_json, &v, || {
@@ -198,13 +226,13 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
             s += &format!(
                 "{} m/s{}\n",
                 sp.speed_m_s,
-                if sp.trim_extra_unknowns.is_empty() {
-                    String::new()
-                } else {
-                    format!(
+                match crate::commands::flight::aid_summary(&sp.trim) {
+                    Some(a) => format!(" (trim aids: {a})"),
+                    None if sp.trim_extra_unknowns.is_empty() => String::new(),
+                    None => format!(
                         " (trim used {})",
                         extra_names(&sp.trim_extra_unknowns).join(", ")
-                    )
+                    ),
                 }
             );
             for md in &sp.modes {
@@ -394,10 +422,14 @@ pub fn bode_cmd(
         "units": format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]),
         "frequency_rad_s": freqs, "magnitude_db": mag, "phase_deg": ph,
         "trim_extra_unknowns": extra_names(&extra),
+        "trim_aids": crate::commands::flight::trim_json(&lm.trim)["trim_aids"].clone(),
         "files": files_json(&files),
     });
     emit(as_json, &v, || {
-        let mut s = format!("Frequency response {output}/{input} at {speed} m/s ({} per {})\n{:>14} {:>12} {:>12}\n", STATE_UNITS[o], INPUT_UNITS[i], "rad/s", "dB", "deg");
+        let aids = crate::commands::flight::aid_summary(&lm.trim)
+            .map(|a| format!("trim aids: {a}\n"))
+            .unwrap_or_default();
+        let mut s = aids + &format!("Frequency response {output}/{input} at {speed} m/s ({} per {})\n{:>14} {:>12} {:>12}\n", STATE_UNITS[o], INPUT_UNITS[i], "rad/s", "dB", "deg");
         let step = (freqs.len() / 25).max(1);
         for k in (0..freqs.len()).step_by(step) {
             s += &format!("{:14.5} {:12.4} {:12.3}\n", freqs[k], mag[k], ph[k]);

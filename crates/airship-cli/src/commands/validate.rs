@@ -1477,13 +1477,8 @@ struct Response {
 fn fly_scenario(name: &str) -> Result<(Response, scenario::Scenario), String> {
     let mut sc = scenario::load(Some(name), None).map_err(|e| e.to_string())?;
     let m = load_model(&sc).map_err(|e| e.to_string())?;
-    let tr = trim_level(
-        &m,
-        sc.spec.trim.speed_m_s,
-        sc.spec.trim.climb_deg.to_radians(),
-        &sc.aids,
-    )
-    .map_err(|e| e.to_string())?;
+    let speed = sc.trim_speed().ok_or("the scenario starts from a trim")?;
+    let tr = trim_level(&m, speed, 0.0, &sc.aids).map_err(|e| e.to_string())?;
     sc.plan.base = tr.inputs;
     let mut resp = Response {
         t: vec![],
@@ -1623,7 +1618,7 @@ fn response_checks(out: &mut Vec<Check>) -> (Option<Response>, Option<Response>)
                 ),
                 dev <= 0.02 * fin.abs() && ok_sign,
             ));
-            let target = sc.spec.trim.speed_m_s;
+            let target = sc.trim_speed().unwrap_or(KT25);
             let worst = r
                 .speed
                 .iter()
