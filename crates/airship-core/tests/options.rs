@@ -105,13 +105,17 @@ fn chordwise_tables_give_their_lift_slope_and_centre_of_pressure() {
     // ChordwiseSpec::Table: dDeltaCp/dalpha given at chord fractions, linear between them.
     // Uniform 2 pi: slope 2 pi, centre of pressure at mid-chord. Linear 4 pi (1 - xi): slope 2 pi,
     // centre of pressure at c/3 (the centroid of a triangle). A table over 0..0.5 only
-    // (8 pi (1 - 2 xi)): slope 2 pi, centre at c/6. Rectangular fin c = 3 m at 15..18 m, so
+    // (8 pi (1 - 2 xi)): slope 2 pi, centre at c/6. The table's range is the loaded part of the
+    // chord (no extrapolation beyond it). Rectangular fin c = 3 m at 15..18 m, so
     // int_x / int_0 is x at the centre of pressure. Tolerance 1e-12: 16-point Gauss on linear data.
     let h = common::ellipsoid();
     for (xs, dcp, slope, xcp) in [
         (vec![0.0, 1.0], vec![2.0 * PI, 2.0 * PI], 2.0 * PI, 0.5),
         (vec![0.0, 1.0], vec![4.0 * PI, 0.0], 2.0 * PI, 1.0 / 3.0),
         (vec![0.0, 0.5], vec![8.0 * PI, 0.0], 2.0 * PI, 1.0 / 6.0),
+        // Loading only between 20 % and 60 % of the chord (5 pi there, nothing outside the table):
+        // slope 5 pi x 0.4 = 2 pi, centre of pressure at 0.4 c.
+        (vec![0.2, 0.6], vec![5.0 * PI, 5.0 * PI], 2.0 * PI, 0.4),
     ] {
         let mut f = fin(90.0, 15.0, 3.0, 3.0, 2.0, 0.0);
         f.chordwise = ChordwiseSpec::Table {
