@@ -9,10 +9,16 @@ fn trim_beyond_the_top_speed_names_the_axial_equation_and_the_force_x_aid() {
     let (code, out, err) = airship_in(d.path(), &["trim", "--speed", "60", "--json"]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty());
-    assert!(err.contains("axial force (udot)") && err.contains("--trim-aid force_x"), "{err}");
+    assert!(
+        err.contains("axial force (udot)") && err.contains("--trim-aid force_x"),
+        "{err}"
+    );
     assert!(!err.contains("force_z,moment_y"), "{err}");
     // With the aid it closes, and the aid is reported.
-    let v = json_in(d.path(), &["trim", "--speed", "60", "--trim-aid", "force_x", "--json"]);
+    let v = json_in(
+        d.path(),
+        &["trim", "--speed", "60", "--trim-aid", "force_x", "--json"],
+    );
     assert!(v["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0, "{v}");
     assert!(v["controls"]["thrust_n"].as_f64().unwrap() <= 14000.0 + 1e-6);
 }
@@ -25,19 +31,32 @@ fn thrusterless_vehicles_are_analysable_with_a_reported_axial_aid() {
     let p = d.path();
     for veh in ["lotte", "ellipsoid"] {
         let v = json_in(p, &["linearize", veh, "--speed", "10", "--json"]);
-        assert!(v["trim"]["alpha_deg"].as_f64().unwrap().abs() < 1.0, "{veh}: {}", v["trim"]);
+        assert!(
+            v["trim"]["alpha_deg"].as_f64().unwrap().abs() < 1.0,
+            "{veh}: {}",
+            v["trim"]
+        );
         assert!(v["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0, "{veh}");
         let (code, out, err) = airship_in(p, &["linearize", veh, "--speed", "10"]);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("trim aids: force_x"), "{out}");
-        let m = json_in(p, &["modes", veh, "--speeds", "2:10:4", "--json", "--out", "m"]);
+        let m = json_in(
+            p,
+            &["modes", veh, "--speeds", "2:10:4", "--json", "--out", "m"],
+        );
         for s in m["speeds"].as_array().unwrap() {
-            assert!(s["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0, "{veh}: {s}");
+            assert!(
+                s["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0,
+                "{veh}: {s}"
+            );
         }
         assert_eq!(m["untrimmed"].as_array().unwrap().len(), 0);
         let b = json_in(
             p,
-            &["bode", veh, "--speed", "5", "--input", "elevator", "--output", "q", "--json", "--out", "b"],
+            &[
+                "bode", veh, "--speed", "5", "--input", "elevator", "--output", "q", "--json",
+                "--out", "b",
+            ],
         );
         assert!(b["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0);
     }
@@ -65,8 +84,18 @@ fn an_initial_block_starts_the_flight_from_the_given_state() {
     let csv = std::fs::read_to_string(d.path().join("o/time_history.csv")).unwrap();
     let mut lines = csv.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let row: Vec<f64> = lines.next().unwrap().split(',').map(|c| c.parse().unwrap()).collect();
-    let col = |n: &str| row[head.iter().position(|h| *h == n).unwrap_or_else(|| panic!("{n}"))];
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let col = |n: &str| {
+        row[head
+            .iter()
+            .position(|h| *h == n)
+            .unwrap_or_else(|| panic!("{n}"))]
+    };
     assert_eq!(col("time_s"), 0.0);
     for (n, want) in [
         ("u_m_s", 8.0),
@@ -122,7 +151,10 @@ fn initial_blocks_are_validated() {
 #[test]
 fn the_built_in_lotte_release_decelerates_without_thrust() {
     let d = tempfile::tempdir().unwrap();
-    let v = json_in(d.path(), &["simulate", "lotte_release", "--no-output", "--json"]);
+    let v = json_in(
+        d.path(),
+        &["simulate", "lotte_release", "--no-output", "--json"],
+    );
     let u = v["final_state"]["u_m_s"].as_f64().unwrap();
     assert!(u > 0.0 && u < 5.0, "released at 10 m/s, after 120 s: {u}");
 }
