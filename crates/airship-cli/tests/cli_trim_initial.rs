@@ -30,6 +30,12 @@ fn thrusterless_vehicles_are_analysable_with_a_reported_axial_aid() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
     for veh in ["lotte", "ellipsoid"] {
+        let t = json_in(p, &["trim", veh, "--speed", "10", "--json"]);
+        assert!(
+            t["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0,
+            "{veh}: {t}"
+        );
+        assert!(t["alpha_deg"].as_f64().unwrap().abs() < 1.0, "{veh}");
         let v = json_in(p, &["linearize", veh, "--speed", "10", "--json"]);
         assert!(
             v["trim"]["alpha_deg"].as_f64().unwrap().abs() < 1.0,

@@ -56,7 +56,14 @@ pub fn trim_level(
             req.free.push(*a);
         }
     }
-    trim::trim(m, &req).map_err(|e| InputError(format!("trim at {speed} m/s: {}", trim_error(&e))))
+    let r = if aids.is_empty() && climb_rad == 0.0 && !trim::has_thrust(m) {
+        // A vehicle without thrust cannot trim without aids: the same fallback as the sweeps
+        // (an axial aid, then heave and pitch aids), every aid reported.
+        trim::with_fallback(m, &req, None).map(|(r, _)| r)
+    } else {
+        trim::trim(m, &req)
+    };
+    r.map_err(|e| InputError(format!("trim at {speed} m/s: {}", trim_error(&e))))
 }
 
 pub fn trim_json(r: &TrimResult) -> Value {
