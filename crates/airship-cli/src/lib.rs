@@ -2,8 +2,10 @@
 //! paths (CSV recording, scenario loading) as the binary.
 
 pub mod commands;
+pub mod error;
 pub mod files;
 pub mod input;
 pub mod output;
 pub mod plot;
 pub mod scenario;
+pub mod units;

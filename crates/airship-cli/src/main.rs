@@ -1,12 +1,16 @@
 //! `airship`: the command-line front end. Thin: it parses arguments and files, calls the library,
-//! and prints. Every error a user can cause exits with code 2 and a message naming what is wrong.
+//! and prints. Exit codes are in `airship_cli::error` and the README: 0 every result exists, 1 a
+//! validation check failed, 2 bad input or no result, 3 partial results, 4 an output could not be
+//! written, 130/143 interrupted, 141 stdout closed by its reader.
 
+use airship_cli::error::Failure;
+use airship_cli::units::{parse_speed_arg, SpeedArg};
 use airship_cli::{commands, input};
 
 use airship_core::trim::{AidAxis, TrimVar};
 use airship_core::Inputs;
 use clap::{Parser, Subcommand};
-use input::{parse_speed, parse_sweep, InputError, Sweep};
+use input::{parse_sweep, InputError, Sweep};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -16,7 +20,14 @@ use std::path::PathBuf;
     about = "Airship flight dynamics after Li & Nahon (2007): aerodynamics, trim, simulation, linear models.",
     long_about = "Airship flight dynamics after Li & Nahon (2007).\n\n\
 VEHICLE is a vehicle TOML file or a built-in name (skyship500, lotte, ellipsoid); without it the \
-built-in Skyship-500 is used. Speeds are m/s, or with a unit: 25kt, 90km/h, 12m/s."
+built-in Skyship-500 is used. Speeds are m/s, or with a unit: 25kt, 90km/h, 12m/s.\n\n\
+Files are written only with --out DIR, as one set: into a staging folder beside DIR, moved into \
+DIR when every file is complete (a failed or interrupted run leaves DIR as it was). --json always \
+prints JSON on stdout.\n\n\
+Exit codes: 0 every requested result exists; 1 `validate`: a check failed; 2 bad input, or no \
+result (no trim, a diverging run); 3 partial result (some sweep points or batch runs failed; \
+each is reported and marked in the output); 4 an output could not be written; 130/143 \
+interrupted by SIGINT/SIGTERM (nothing written); 141 stdout closed by its reader."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -41,12 +52,12 @@ enum Command {
     Forces {
         vehicle: Option<String>,
         /// Airspeed (m/s, or e.g. 25kt).
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
-        /// Angle of attack (deg).
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
+        /// Angle of attack (deg, -180..180).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         alpha: f64,
-        /// Sideslip angle (deg).
+        /// Sideslip angle (deg, -90..90).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         beta: f64,
         /// Elevator (deg, trailing edge down positive).
@@ -55,8 +66,9 @@ enum Command {
         /// Rudder (deg, trailing edge left positive).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         rudder: f64,
-        /// Total thrust command (N).
-        #[arg(long, default_value_t = 0.0)]
+        /// Total thrust command (N). Commands beyond an actuator's limit are applied at the limit
+        /// and reported (`controls`, `saturated`).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         thrust: f64,
         #[arg(long)]
         json: bool,
@@ -65,71 +77,84 @@ enum Command {
     /// fins (the form of the paper's Fig. 13).
     Aero {
         vehicle: Option<String>,
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
         /// A:B:STEP in degrees, e.g. 0:20:2.
         #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
         alpha_sweep: Sweep,
         #[arg(long)]
         json: bool,
     },
-    /// Run a scenario (default: the built-in elevator doublet at 25 kt): writes DIR/time_history.csv
-    /// (all states, inputs, airspeed, alpha, beta and every force term) and DIR/response.svg/.png.
-    /// A scenario with [turn_sweep] writes DIR/turn_sweep.csv/.svg/.png instead. SCENARIO is a
-    /// file or a built-in name (elevator_doublet, rudder_step, steady_turns, lotte_release).
+    /// Run a scenario (default: the built-in elevator doublet at 25 kt) and print its statistics.
+    /// With --out DIR, also writes DIR/time_history.csv (all states, inputs as applied, air data,
+    /// every force term, then the raw commands and a saturation column) and
+    /// DIR/response.svg/.png. A scenario with [turn_sweep] gives the steady-turn table instead
+    /// (DIR/turn_sweep.csv/.svg/.png with --out). SCENARIO is a file or a built-in name
+    /// (elevator_doublet, rudder_step, steady_turns, lotte_release).
     Simulate {
         scenario: Option<String>,
-        /// Output directory.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output directory (nothing is written without it).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Override the scenario's duration (s).
         #[arg(long)]
         duration: Option<f64>,
         /// Override the integrator.
         #[arg(long, value_enum)]
         integrator: Option<airship_cli::scenario::IntegratorKind>,
-        /// Override the RK4 step (or the adaptive integrator's largest step), s.
+        /// Override the RK4 step (or the adaptive integrator's largest step), s. Must not exceed
+        /// the duration or the shortest feature of the inputs (a doublet's half period, ...).
         #[arg(long)]
         step: Option<f64>,
         /// Override the adaptive integrator's tolerance.
         #[arg(long)]
         tolerance: Option<f64>,
-        /// Fly without writing files; print the run's statistics and final state.
-        #[arg(long)]
+        /// Write no files (the default without --out; kept for scripts, refused with --out).
+        #[arg(long, conflicts_with = "out")]
         no_output: bool,
-        /// With --no-output: print the statistics as JSON.
+        /// Print the run's summary (statistics, final state, saturation, files) as JSON.
         #[arg(long)]
         json: bool,
+        /// Refuse a run whose time history would be larger than this (MiB), before it starts.
+        #[arg(long, default_value_t = 1024.0)]
+        max_output_mib: f64,
+        /// Refuse a run that would take more integration steps than this.
+        #[arg(long, default_value_t = 100_000_000.0)]
+        max_steps: f64,
     },
     /// Trim in steady straight flight: states, controls and the residual of every equation.
     Trim {
         vehicle: Option<String>,
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
-        /// Climb angle (deg).
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
+        /// Climb angle (deg, -89..89).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         climb: f64,
-        /// Steady turn rate (deg/s, positive turning right); the rudder becomes an unknown.
+        /// Steady turn rate (deg/s, -90..90, positive turning right); the rudder becomes an
+        /// unknown.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         turn_rate: f64,
         /// Explicit trim aids the solver may use, comma separated: force_x, force_y, force_z,
-        /// moment_x, moment_y, moment_z (reported with the result).
+        /// moment_x, moment_y, moment_z (reported with the result; each at most once).
         #[arg(long, value_delimiter = ',')]
         trim_aid: Vec<String>,
         #[arg(long)]
         json: bool,
     },
     /// Steady turns: yaw rate and turn radius for each rudder angle, speed held by thrust
-    /// (the form of the paper's Fig. 16). Writes DIR/turn_sweep.csv/.svg/.png.
+    /// (the form of the paper's Fig. 16). With --out, writes DIR/turn_sweep.csv/.svg/.png. A
+    /// rudder beyond the limit is applied at the limit and flagged; a rudder angle that cannot
+    /// be trimmed is reported and left empty (null in JSON), and the exit code is 3.
     Turn {
         vehicle: Option<String>,
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
         /// A:B:STEP in degrees, e.g. -30:30:5.
         #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
         rudder: Sweep,
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output directory (nothing is written without it).
+        #[arg(long)]
+        out: Option<PathBuf>,
         #[arg(long)]
         json: bool,
     },
@@ -138,37 +163,43 @@ enum Command {
     /// D.csv, linear_model.json and linear_model.m (Octave/MATLAB).
     Linearize {
         vehicle: Option<String>,
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
         #[arg(long)]
         json: bool,
         #[arg(long)]
         out: Option<PathBuf>,
     },
     /// Stability modes across speed: trim, linearise and eigen-analyse the longitudinal and lateral
-    /// blocks at each speed; named modes followed continuously. Writes plots into DIR.
+    /// blocks at each speed; each mode named from its own eigenvector and flagged stable, neutral or
+    /// unstable. With --out, writes DIR/modes.csv and the plots. A speed that cannot be trimmed is
+    /// reported and skipped, and the exit code is 3.
     Modes {
         vehicle: Option<String>,
         /// A:B:STEP in m/s, e.g. 0:30:1.
-        #[arg(long, value_parser = parse_sweep)]
+        #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
         speeds: Sweep,
         #[arg(long)]
         json: bool,
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output directory (nothing is written without it).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
-    /// Frequency response (Bode) of one state to one input of the linear model at a speed.
+    /// Frequency response (Bode) of one state to one input of the linear model at a speed. With
+    /// --out, writes DIR/bode.svg/.png of that response. An input that has no effect on the
+    /// output is refused (its magnitude would be -inf dB).
     Bode {
         vehicle: Option<String>,
-        #[arg(long, value_parser = parse_speed)]
-        speed: f64,
+        #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
+        speed: SpeedArg,
         /// elevator, rudder, aileron, thrust or vectoring.
         #[arg(long, default_value = "elevator")]
         input: String,
         /// u, w, q, theta, v, p, r or phi.
         #[arg(long, default_value = "q")]
         output: String,
-        /// Lowest and highest frequency (rad/s) and the number of log-spaced points.
+        /// Lowest and highest frequency (rad/s, within 1e-6..1e6) and the number of log-spaced
+        /// points (2..100000).
         #[arg(long, default_value_t = 0.01)]
         w_min: f64,
         #[arg(long, default_value_t = 10.0)]
@@ -177,11 +208,14 @@ enum Command {
         points: usize,
         #[arg(long)]
         json: bool,
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output directory (nothing is written without it).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run many scenarios, or one scenario over a table of vehicle-parameter variations (e.g. a
-    /// Monte-Carlo dispersion), in parallel on all cores; writes DIR/batch_summary.csv.
+    /// Monte-Carlo dispersion), in parallel on all cores. Prints the summary table (CSV) on
+    /// stdout, or with --out writes DIR/batch_summary.csv. A failed run is reported, its status
+    /// says why and its numbers are empty; the exit code is then 3 (2 if every run failed).
     Batch {
         /// Scenario files or built-in names (default: the elevator doublet).
         scenarios: Vec<String>,
@@ -194,8 +228,9 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output directory (without it the summary is printed on stdout).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Check the model against every closed form and published claim we can test (Lamb's factors,
     /// thin-plate fins, flap theory, pendulum, vacuum, wind; the paper's Table 1, Eq. 31, the
@@ -214,14 +249,32 @@ enum Command {
 }
 
 fn parse_aids(names: &[String]) -> Result<Vec<TrimVar>, InputError> {
-    names
-        .iter()
-        .map(|n| {
-            AidAxis::parse(n.trim()).map(TrimVar::Aid).ok_or_else(|| {
-                InputError(format!("--trim-aid: `{n}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"))
-            })
-        })
-        .collect()
+    let mut out: Vec<TrimVar> = Vec::new();
+    for n in names {
+        let a = AidAxis::parse(n.trim()).map(TrimVar::Aid).ok_or_else(|| {
+            InputError(format!("--trim-aid: `{n}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"))
+        })?;
+        if out.contains(&a) {
+            return Err(InputError(format!(
+                "--trim-aid: `{}` is given more than once",
+                n.trim()
+            )));
+        }
+        out.push(a);
+    }
+    Ok(out)
+}
+
+/// A finite value within [lo, hi] (the flag's documented range).
+fn ranged_arg(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+    finite_arg(name, v)?;
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(InputError(format!(
+            "--{name}: {v:.6e} {unit} is outside {lo}..{hi} {unit}"
+        )))
+    }
 }
 
 fn finite_arg(name: &str, v: f64) -> Result<f64, InputError> {
@@ -232,15 +285,15 @@ fn finite_arg(name: &str, v: f64) -> Result<f64, InputError> {
     }
 }
 
-fn run(cli: Cli) -> Result<(), InputError> {
+fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Vehicle { vehicle, json } => {
             let (spec, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::model::vehicle(&spec, &m, json)
+            Ok(commands::model::vehicle(&spec, &m, json)?)
         }
         Command::AddedMass { vehicle, json } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::model::added_mass(&m, json)
+            Ok(commands::model::added_mass(&m, json)?)
         }
         Command::Forces {
             vehicle,
@@ -252,21 +305,20 @@ fn run(cli: Cli) -> Result<(), InputError> {
             thrust,
             json,
         } => {
+            let (alpha, beta) = (
+                ranged_arg("alpha", alpha, -180.0, 180.0, "deg")?,
+                ranged_arg("beta", beta, -90.0, 90.0, "deg")?,
+            );
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             let inputs = Inputs {
-                elevator_rad: finite_arg("elevator", elevator)?.to_radians(),
-                rudder_rad: finite_arg("rudder", rudder)?.to_radians(),
+                elevator_rad: ranged_arg("elevator", elevator, -360.0, 360.0, "deg")?.to_radians(),
+                rudder_rad: ranged_arg("rudder", rudder, -360.0, 360.0, "deg")?.to_radians(),
                 thrust_n: finite_arg("thrust", thrust)?,
                 ..Default::default()
             };
-            commands::model::forces(
-                &m,
-                speed,
-                finite_arg("alpha", alpha)?,
-                finite_arg("beta", beta)?,
-                &inputs,
-                json,
-            )
+            Ok(commands::model::forces(
+                &m, speed.m_s, alpha, beta, &inputs, json,
+            )?)
         }
         Command::Aero {
             vehicle,
@@ -274,8 +326,13 @@ fn run(cli: Cli) -> Result<(), InputError> {
             alpha_sweep,
             json,
         } => {
+            if let Some(a) = alpha_sweep.0.iter().find(|a| a.abs() > 180.0) {
+                return Err(
+                    InputError(format!("--alpha-sweep: {a} deg is outside -180..180 deg")).into(),
+                );
+            }
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::model::aero(&m, speed, &alpha_sweep.0, json)
+            Ok(commands::model::aero(&m, speed.m_s, &alpha_sweep.0, json)?)
         }
         Command::Simulate {
             scenario,
@@ -284,18 +341,22 @@ fn run(cli: Cli) -> Result<(), InputError> {
             integrator,
             step,
             tolerance,
-            no_output,
+            no_output: _,
             json,
+            max_output_mib,
+            max_steps,
         } => {
             let opts = commands::flight::SimOptions {
                 duration_s: duration,
                 step_s: step,
                 integrator,
                 tolerance,
-                no_output,
                 json,
+                max_output_bytes: ranged_arg("max-output-mib", max_output_mib, 0.0, 1e9, "MiB")?
+                    * 1048576.0,
+                max_steps: ranged_arg("max-steps", max_steps, 1.0, 1e15, "steps")?,
             };
-            commands::flight::simulate_cmd(scenario.as_deref(), &out, &opts)
+            commands::flight::simulate_cmd(scenario.as_deref(), out.as_deref(), &opts)
         }
         Command::Batch {
             scenarios,
@@ -303,7 +364,13 @@ fn run(cli: Cli) -> Result<(), InputError> {
             duration,
             threads,
             out,
-        } => commands::batch::batch_cmd(&scenarios, variations.as_deref(), duration, threads, &out),
+        } => commands::batch::batch_cmd(
+            &scenarios,
+            variations.as_deref(),
+            duration,
+            threads,
+            out.as_deref(),
+        ),
         Command::Trim {
             vehicle,
             speed,
@@ -312,12 +379,15 @@ fn run(cli: Cli) -> Result<(), InputError> {
             trim_aid,
             json,
         } => {
-            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             let (climb, turn) = (
-                finite_arg("climb", climb)?,
-                finite_arg("turn-rate", turn_rate)?,
+                ranged_arg("climb", climb, -89.0, 89.0, "deg")?,
+                ranged_arg("turn-rate", turn_rate, -90.0, 90.0, "deg/s")?,
             );
-            commands::flight::trim_cmd(&m, speed, climb, turn, &parse_aids(&trim_aid)?, json)
+            let aids = parse_aids(&trim_aid)?;
+            let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            Ok(commands::flight::trim_cmd(
+                &m, speed.m_s, climb, turn, &aids, json,
+            )?)
         }
         Command::Linearize {
             vehicle,
@@ -326,7 +396,7 @@ fn run(cli: Cli) -> Result<(), InputError> {
             out,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::linear::linearize_cmd(&m, speed, out.as_deref(), json)
+            commands::linear::linearize_cmd(&m, &speed, out.as_deref(), json)
         }
         Command::Modes {
             vehicle,
@@ -335,7 +405,7 @@ fn run(cli: Cli) -> Result<(), InputError> {
             out,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::linear::modes_cmd(&m, &speeds.0, &out, json)
+            commands::linear::modes_cmd(&m, &speeds.0, out.as_deref(), json)
         }
         Command::Bode {
             vehicle,
@@ -348,22 +418,29 @@ fn run(cli: Cli) -> Result<(), InputError> {
             json,
             out,
         } => {
-            if !(w_min.is_finite() && w_max.is_finite() && w_min > 0.0 && w_max > w_min) {
-                return Err(InputError(
-                    "--w-min and --w-max: need 0 < w_min < w_max (rad/s)".into(),
-                ));
+            let (lo, hi) = commands::linear::BODE_RANGE_RAD_S;
+            if !(w_min.is_finite()
+                && w_max.is_finite()
+                && w_min >= lo
+                && w_max <= hi
+                && w_max > w_min)
+            {
+                return Err(InputError(format!(
+                    "--w-min and --w-max: need {lo:e} <= w_min < w_max <= {hi:e} rad/s (got {w_min:e} and {w_max:e})"
+                ))
+                .into());
             }
             if !(2..=100_000).contains(&points) {
-                return Err(InputError("--points: between 2 and 100000".into()));
+                return Err(InputError("--points: between 2 and 100000".into()).into());
             }
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
             commands::linear::bode_cmd(
                 &m,
-                speed,
+                &speed,
                 &input,
                 &output,
                 (w_min, w_max, points),
-                &out,
+                out.as_deref(),
                 json,
             )
         }
@@ -375,12 +452,11 @@ fn run(cli: Cli) -> Result<(), InputError> {
             json,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
-            commands::flight::turn_cmd(&m, speed, &rudder.0, &out, json)
+            commands::flight::turn_cmd(&m, &speed, &rudder.0, out.as_deref(), json)
         }
         Command::Validate { json, out } => {
             let code = commands::validate::validate_cmd(out.as_deref(), json)?;
             if code != 0 {
-                let _ = std::io::Write::flush(&mut std::io::stdout());
                 std::process::exit(code);
             }
             Ok(())
@@ -397,8 +473,9 @@ fn main() {
             std::process::exit(code);
         }
     };
+    airship_cli::files::install_signal_handler();
     if let Err(e) = run(cli) {
-        eprintln!("error: {e}");
-        std::process::exit(2);
+        airship_cli::warn!("error: {e}");
+        std::process::exit(e.exit_code());
     }
 }

@@ -1,13 +1,38 @@
-//! Printing: JSON on stdout with `--json`, a readable table otherwise.
+//! Printing: JSON on stdout with `--json`, a readable table otherwise. A closed stdout (a reader
+//! such as `head` that stopped early) ends the program quietly with exit 141, never a panic.
 
+use crate::error::{EXIT_BROKEN_PIPE, EXIT_IO};
 use nalgebra::{Dim, Matrix, RawStorage};
 use serde_json::Value;
+use std::io::Write;
+
+/// Write to stdout; on a closed pipe, clean up and exit quietly.
+pub fn out(s: &str) {
+    let mut o = std::io::stdout().lock();
+    if let Err(e) = o.write_all(s.as_bytes()).and_then(|_| o.flush()) {
+        crate::files::remove_all_staging();
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(EXIT_BROKEN_PIPE);
+        }
+        let _ = writeln!(std::io::stderr(), "error: writing to stdout: {e}");
+        std::process::exit(EXIT_IO);
+    }
+}
+
+/// A line on stderr (warnings, notes); a closed stderr is ignored.
+#[macro_export]
+macro_rules! warn {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
 
 pub fn emit(as_json: bool, v: &Value, text: impl FnOnce() -> String) {
     if as_json {
-        println!("{}", serde_json::to_string_pretty(v).expect("json"));
+        out(&(serde_json::to_string_pretty(v).expect("json") + "\n"));
     } else {
-        print!("{}", text());
+        out(&text());
     }
 }
 
@@ -50,4 +75,23 @@ pub fn wrote(files: &[std::path::PathBuf]) -> String {
         .iter()
         .map(|f| format!("wrote {}\n", f.display()))
         .collect()
+}
+
+/// A number for JSON: finite values as numbers, anything else as null (JSON has no inf or NaN;
+/// each command documents what a null means where one can appear).
+pub fn num(x: f64) -> Value {
+    if x.is_finite() {
+        Value::from(x)
+    } else {
+        Value::Null
+    }
+}
+
+/// The same value in a CSV cell: empty where JSON has null.
+pub fn cell(x: f64) -> String {
+    if x.is_finite() {
+        ryu::Buffer::new().format(x).to_string()
+    } else {
+        String::new()
+    }
 }

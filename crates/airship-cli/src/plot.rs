@@ -241,15 +241,15 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
     pixmap.encode_png().map_err(|e| format!("PNG: {e}"))
 }
 
-/// Write SVG and PNG of a figure as DIR/STEM.svg and DIR/STEM.png (each via a temporary name).
+/// Write SVG and PNG of a figure as STEM.svg and STEM.png of an output set.
 pub fn write_figure(
-    dir: &std::path::Path,
+    set: &mut crate::files::OutputSet,
     stem: &str,
     fig: &Figure,
-) -> Result<Vec<std::path::PathBuf>, String> {
+) -> Result<(), crate::error::Failure> {
     let svg = fig.to_svg();
-    let png = svg_to_png(&svg)?;
-    let a = crate::files::write_atomic(&dir.join(format!("{stem}.svg")), svg.as_bytes())?;
-    let b = crate::files::write_atomic(&dir.join(format!("{stem}.png")), &png)?;
-    Ok(vec![a, b])
+    let png =
+        svg_to_png(&svg).map_err(|e| crate::error::Failure::Io(format!("{stem}.png: {e}")))?;
+    set.write(&format!("{stem}.svg"), svg.as_bytes())?;
+    set.write(&format!("{stem}.png"), &png)
 }

@@ -57,14 +57,16 @@ fn thrusterless_vehicles_are_analysable_with_a_reported_axial_aid() {
             );
         }
         assert_eq!(m["untrimmed"].as_array().unwrap().len(), 0);
-        let b = json_in(
+        // Neither vehicle has a flap or a thruster: every input of the linear model is without
+        // effect, and bode says so instead of plotting -inf dB.
+        let (code, _, err) = airship_in(
             p,
             &[
                 "bode", veh, "--speed", "5", "--input", "elevator", "--output", "q", "--json",
-                "--out", "b",
             ],
         );
-        assert!(b["trim_aids"]["force_x_n"].as_f64().unwrap() > 0.0);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("no effect"), "{err}");
     }
 }
 

@@ -12,6 +12,7 @@ pub mod factors;
 pub mod fastmath;
 pub mod fin;
 pub mod hull;
+pub mod limits;
 pub mod linear;
 pub mod model;
 pub mod modes;

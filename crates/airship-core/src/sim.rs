@@ -214,6 +214,47 @@ impl InputPlan {
         u
     }
 
+    /// The shortest time over which an input changes shape (a doublet's half period, a ramp or
+    /// a sweep's length, a quarter period of a sweep's highest frequency, the closest two rows
+    /// of a schedule), with what it is; None when the inputs have no such feature. A step
+    /// longer than it would step over the input.
+    pub fn shortest_feature_s(&self) -> Option<(f64, &'static str)> {
+        let mut best: Option<(f64, &'static str)> = None;
+        let mut take = |x: f64, what: &'static str| {
+            if x > 0.0 && best.is_none_or(|(b, _)| x < b) {
+                best = Some((x, what));
+            }
+        };
+        for sig in &self.signals {
+            match sig.shape {
+                Shape::Step { .. } => {}
+                Shape::Ramp { start_s, end_s, .. } => take(end_s - start_s, "a ramp's length"),
+                Shape::Doublet { half_period_s, .. } => {
+                    take(half_period_s, "a doublet's half period")
+                }
+                Shape::SineSweep {
+                    start_s,
+                    end_s,
+                    f0_hz,
+                    f1_hz,
+                    ..
+                } => {
+                    take(end_s - start_s, "a sine sweep's length");
+                    take(
+                        0.25 / f0_hz.max(f1_hz),
+                        "a quarter period of a sine sweep's highest frequency",
+                    );
+                }
+            }
+        }
+        if let Some(sch) = &self.schedule {
+            for w in sch.time_s.windows(2) {
+                take(w[1] - w[0], "the closest rows of the schedule");
+            }
+        }
+        best
+    }
+
     /// Whether the inputs depend on the state as well as on time (a speed hold does).
     pub fn depends_on_state(&self) -> bool {
         self.speed_hold.is_some()
@@ -317,6 +358,52 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// Settings an integration can run with: a finite duration of at least zero, a finite step
+    /// greater than zero, tolerances in (0, 1). (A zero step would never end.)
+    pub fn check(&self, duration_s: f64) -> Result<(), SimError> {
+        let bad = |message: String| {
+            Err(SimError {
+                time_s: 0.0,
+                message,
+            })
+        };
+        if !(duration_s.is_finite() && duration_s >= 0.0) {
+            return bad(format!(
+                "the duration must be finite and not negative, got {duration_s}"
+            ));
+        }
+        match *self {
+            Integrator::Rk4 { step_s } if !(step_s.is_finite() && step_s > 0.0) => {
+                bad(format!("the RK4 step must be finite and greater than zero, got {step_s}"))
+            }
+            Integrator::Adaptive {
+                rtol,
+                atol,
+                max_step_s,
+            } if !(max_step_s.is_finite()
+                && max_step_s > 0.0
+                && rtol > 0.0
+                && rtol < 1.0
+                && atol > 0.0
+                && atol < 1.0) =>
+            {
+                bad(format!("the adaptive integrator needs a finite largest step > 0 and tolerances in (0, 1), got step {max_step_s}, rtol {rtol}, atol {atol}"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The number of steps a fixed-step run takes, or the fewest an adaptive run can take.
+    pub fn min_steps(&self, duration_s: f64) -> f64 {
+        let h = match *self {
+            Integrator::Rk4 { step_s } => step_s,
+            Integrator::Adaptive { max_step_s, .. } => max_step_s,
+        };
+        (duration_s / h - 1e-9).ceil().max(0.0)
+    }
+}
+
 /// Simulation outcome.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimStats {
@@ -382,6 +469,66 @@ pub fn simulate(
     })
 }
 
+/// As [`simulate`], but `observe` sees the state at t = 0, every `interval_s` (times j * interval,
+/// rounded to the nanosecond so that 3 x 0.1 reads 0.3) and at the end. The fixed-step integrator
+/// reports the first step at or after each output time (on a grid of whole steps, so choose an
+/// interval that is a multiple of the step); the adaptive one interpolates its dense output
+/// (Dormand-Prince's 4th-order continuous extension) at exactly the output times.
+pub fn simulate_sampled(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    if !(interval_s.is_finite() && interval_s > 0.0) {
+        return Err(SimError {
+            time_s: 0.0,
+            message: format!(
+                "the output interval must be finite and greater than zero, got {interval_s}"
+            ),
+        });
+    }
+    let mut j = 1u64;
+    let eps = 1e-9 * interval_s;
+    let mut obs = |t: f64, x: &StateVector, ev: &mut Evaluator| {
+        let s = from_vector(x);
+        let u = *ev.inputs(t, &s);
+        observe(t, &s, &u)
+    };
+    match integrator {
+        Integrator::Rk4 { .. } => run(m, initial, plan, integrator, duration_s, |t, x, ev| {
+            if t == 0.0 {
+                return obs(t, x, ev);
+            }
+            if t + eps >= output_time(j, interval_s) || t >= duration_s - eps {
+                while output_time(j, interval_s) <= t + eps {
+                    j += 1;
+                }
+                return obs(t, x, ev);
+            }
+            true
+        }),
+        Integrator::Adaptive { .. } => run_dense(
+            m, initial, plan, integrator, duration_s, interval_s, &mut obs,
+        ),
+    }
+}
+
+/// The j-th output time, j * interval rounded to the nanosecond when that is within a millionth
+/// of the interval (so printed times are the decimals a user expects).
+fn output_time(j: u64, interval_s: f64) -> f64 {
+    let t = j as f64 * interval_s;
+    let r = (t * 1e9).round() / 1e9;
+    if (r - t).abs() <= 1e-6 * interval_s {
+        r
+    } else {
+        t
+    }
+}
+
 /// Fly a plan and return only the final state (and the integrator's statistics).
 pub fn fly(
     m: &Model,
@@ -414,6 +561,7 @@ fn run(
         rejected: 0,
         derivative_evaluations: 0,
     };
+    integrator.check(duration_s)?;
     let mut ev = Evaluator::new(m, plan);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
@@ -430,11 +578,18 @@ fn run(
     };
     match integrator {
         Integrator::Rk4 { step_s } => {
-            let n = (duration_s / step_s).round() as usize;
+            // A step that does not divide the duration shortens the last step, so the run ends
+            // at the duration (not at the next multiple of the step).
+            let n = (duration_s / step_s - 1e-9).ceil().max(0.0) as usize;
             let mut t = 0.0;
             for k in 1..=n {
                 // The step ends on the grid time k h (not the accumulated t + h).
-                let t_next = k as f64 * step_s;
+                let grid = k as f64 * step_s;
+                let t_next = if k == n && (grid - duration_s).abs() > 1e-9 * step_s {
+                    duration_s
+                } else {
+                    grid
+                };
                 x = rk4_step(&mut ev, t, t_next, &x);
                 t = t_next;
                 stats.steps += 1;
@@ -460,11 +615,136 @@ fn run(
                 &mut stats,
                 &mut observe,
                 &check,
+                None,
             )?;
         }
     }
     Ok(stats)
 }
+
+fn run_dense(
+    m: &Model,
+    initial: &State,
+    plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    observe: &mut impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
+) -> Result<SimStats, SimError> {
+    integrator.check(duration_s)?;
+    let Integrator::Adaptive {
+        rtol,
+        atol,
+        max_step_s,
+    } = integrator
+    else {
+        unreachable!("run_dense is for the adaptive integrator")
+    };
+    let mut x = to_vector(initial);
+    let mut stats = SimStats {
+        steps: 0,
+        rejected: 0,
+        derivative_evaluations: 0,
+    };
+    let mut ev = Evaluator::new(m, plan);
+    if !observe(0.0, &x, &mut ev) {
+        return Ok(stats);
+    }
+    let check = |t: f64, x: &StateVector| -> Result<(), SimError> {
+        if x.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(SimError {
+                time_s: t,
+                message: "the state became non-finite (NaN or infinite)".into(),
+            })
+        }
+    };
+    let mut j = 1u64;
+    let eps = 1e-9 * interval_s;
+    let mut dense = |t0: f64, t1: f64, d: &Dense, x1: &StateVector, ev: &mut Evaluator| -> bool {
+        loop {
+            let tj = output_time(j, interval_s).min(duration_s);
+            if tj > t1 + eps {
+                return true;
+            }
+            let at_end = (tj - t1).abs() <= eps;
+            let xj = if at_end {
+                *x1
+            } else {
+                let mut xi = d.at((tj - t0) / (t1 - t0));
+                normalise_quaternion(&mut xi);
+                xi
+            };
+            j += 1;
+            if !observe(tj, &xj, ev) {
+                return false;
+            }
+            if at_end && t1 >= duration_s - eps {
+                return true;
+            }
+        }
+    };
+    dopri5(
+        &mut ev,
+        &mut x,
+        duration_s,
+        rtol,
+        atol,
+        max_step_s,
+        &mut stats,
+        &mut |_, _, _| true,
+        &check,
+        Some(&mut dense),
+    )?;
+    Ok(stats)
+}
+
+/// Dormand-Prince's continuous extension over one accepted step (Hairer, Norsett & Wanner,
+/// "Solving ODEs I", Sec. II.6, the coefficients of their DOPRI5 code's CONTD5).
+struct Dense {
+    y0: StateVector,
+    ydiff: StateVector,
+    bspl: StateVector,
+    r4: StateVector,
+    r5: StateVector,
+}
+
+impl Dense {
+    fn new(y0: &StateVector, y1: &StateVector, k: &[StateVector; 7], h: f64) -> Dense {
+        const D: [f64; 7] = [
+            -12715105075.0 / 11282082432.0,
+            0.0,
+            87487479700.0 / 32700410799.0,
+            -10690763975.0 / 1880347072.0,
+            701980252875.0 / 199316789632.0,
+            -1453857185.0 / 822651844.0,
+            69997945.0 / 29380423.0,
+        ];
+        let ydiff = y1 - y0;
+        let bspl = h * k[0] - ydiff;
+        let r4 = ydiff - h * k[6] - bspl;
+        let mut r5 = StateVector::zeros();
+        for i in 0..7 {
+            r5 += (h * D[i]) * k[i];
+        }
+        Dense {
+            y0: *y0,
+            ydiff,
+            bspl,
+            r4,
+            r5,
+        }
+    }
+
+    /// The state at the fraction theta in [0, 1] of the step.
+    fn at(&self, th: f64) -> StateVector {
+        let th1 = 1.0 - th;
+        self.y0 + th * (self.ydiff + th1 * (self.bspl + th * (self.r4 + th1 * self.r5)))
+    }
+}
+
+type DenseObserver<'o> = &'o mut dyn FnMut(f64, f64, &Dense, &StateVector, &mut Evaluator) -> bool;
 
 // Dormand-Prince 5(4) tableau.
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -528,6 +808,7 @@ fn dopri5(
     stats: &mut SimStats,
     observe: &mut impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
     check: &impl Fn(f64, &StateVector) -> Result<(), SimError>,
+    mut dense: Option<DenseObserver>,
 ) -> Result<(), SimError> {
     let mut t = 0.0;
     let mut h = max_step.min(0.01).min(duration);
@@ -565,7 +846,9 @@ fn dopri5(
         }
         let e = (e2 / 13.0).sqrt();
         if e <= 1.0 {
+            let t0 = t;
             t += h;
+            let d = dense.as_ref().map(|_| Dense::new(x, &x5, &k, h));
             normalise_quaternion(&mut x5);
             *x = x5;
             check(t, x)?;
@@ -573,7 +856,11 @@ fn dopri5(
             k[0] = ev.deriv(t, x);
             stats.derivative_evaluations += 1;
             stats.steps += 1;
-            if !observe(t, x, ev) {
+            let go = match (&mut dense, &d) {
+                (Some(f), Some(d)) => f(t0, t, d, x, ev),
+                _ => observe(t, x, ev),
+            };
+            if !go {
                 return Ok(());
             }
         } else {

@@ -1,7 +1,8 @@
 //! `batch`: many scenarios, or one scenario over a table of parameter variations, in parallel
 //! across all cores, summarised in one CSV.
 
-use crate::files::{ensure_dir, write_atomic};
+use crate::error::Failure;
+use crate::files::OutputSet;
 use crate::input::{self, InputError};
 use crate::scenario::{self, Scenario};
 use airship_core::sim;
@@ -180,12 +181,19 @@ pub fn run_jobs(scenarios: &[Scenario], jobs: &[Job]) -> Vec<RunSummary> {
         .collect()
 }
 
+/// The summary table. A failed run's numbers are empty cells (its `status` says why): a failed
+/// run has no results, and a zero would read as one.
 pub fn summary_csv(rows: &[RunSummary]) -> String {
     let mut s = String::from(HEADER);
     s.push('\n');
     let mut b = ryu::Buffer::new();
     for r in rows {
         s += &format!("{},{},{}", r.id, r.scenario, r.status);
+        if r.status != "ok" {
+            s += &",".repeat(13);
+            s.push('\n');
+            continue;
+        }
         for x in [
             r.trim_thrust_n,
             r.trim_elevator_deg,
@@ -248,6 +256,12 @@ pub fn prepare(
                 return Err(InputError("--variations applies to one scenario".into()));
             }
             let rows = load_variations(path)?;
+            let mut seen = std::collections::HashSet::new();
+            if let Some((id, _)) = rows.iter().find(|(id, _)| !seen.insert(id.clone())) {
+                return Err(InputError(format!(
+                    "{path}: column `run`: the run id `{id}` is given more than once (ids name the rows of the summary)"
+                )));
+            }
             // Check every path against the vehicle before running anything.
             let base: toml::Value = toml::from_str(&scenarios[0].vehicle_source.text)
                 .map_err(|e| InputError(e.to_string()))?;
@@ -273,8 +287,8 @@ pub fn batch_cmd(
     variations: Option<&str>,
     duration: Option<f64>,
     threads: Option<usize>,
-    out: &Path,
-) -> Result<(), InputError> {
+    out: Option<&Path>,
+) -> Result<(), Failure> {
     let (scenarios, jobs) = prepare(scenario_args, variations, duration)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
@@ -283,22 +297,38 @@ pub fn batch_cmd(
     let t0 = std::time::Instant::now();
     let rows = pool.install(|| run_jobs(&scenarios, &jobs));
     let wall = t0.elapsed().as_secs_f64();
-    ensure_dir(out)?;
-    let path = write_atomic(
-        &out.join("batch_summary.csv"),
-        summary_csv(&rows).as_bytes(),
-    )?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
-    println!(
-        "{} runs on {} threads in {:.3} s ({} failed)",
-        rows.len(),
-        pool.current_num_threads(),
-        wall,
-        failed
-    );
     for r in rows.iter().filter(|r| r.status != "ok") {
-        eprintln!("warning: run {}: {}", r.id, r.status);
+        crate::warn!("warning: run {}: {}", r.id, r.status);
     }
-    println!("wrote {}", path.display());
+    if failed == rows.len() {
+        return Err(Failure::Input(format!(
+            "every one of the {} runs failed (each is reported above); nothing written",
+            rows.len()
+        )));
+    }
+    let table = summary_csv(&rows);
+    match out {
+        Some(dir) => {
+            let mut set = OutputSet::begin(dir)?;
+            set.write("batch_summary.csv", table.as_bytes())?;
+            let files = set.commit()?;
+            crate::output::out(&format!(
+                "{} runs on {} threads in {:.3} s ({} failed)\n{}",
+                rows.len(),
+                pool.current_num_threads(),
+                wall,
+                failed,
+                crate::output::wrote(&files)
+            ));
+        }
+        None => crate::output::out(&table),
+    }
+    if failed > 0 {
+        return Err(Failure::Partial(format!(
+            "{failed} of {} runs failed (each is reported above; their numbers are empty)",
+            rows.len()
+        )));
+    }
     Ok(())
 }

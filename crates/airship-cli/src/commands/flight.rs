@@ -1,14 +1,18 @@
 //! `simulate`, `trim`, `turn`: flying the model.
 
-use crate::files::{ensure_dir, AtomicFile};
+use crate::error::Failure;
+use crate::files::OutputSet;
 use crate::input::{self, InputError};
-use crate::output::{emit, files_json, wrote};
+use crate::output::{self, cell, emit, files_json, num, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
+use crate::units::SpeedArg;
+use airship_core::limits::{self, Saturation};
 use airship_core::sim;
 use airship_core::trim::{self, TrimRequest, TrimResult, TrimVar, EQUATIONS};
 use airship_core::{Inputs, Model, State, VehicleSpec};
 use serde_json::{json, Value};
+use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
@@ -35,10 +39,10 @@ pub fn aid_summary(r: &TrimResult) -> Option<String> {
 /// is implausible.
 pub fn report_trim(m: &Model, context: &str, r: &TrimResult) {
     if let Some(a) = aid_summary(r) {
-        eprintln!("note: {context}: the trim applies an explicit trim aid: {a}");
+        crate::warn!("note: {context}: the trim applies an explicit trim aid: {a}");
     }
     if let Some(w) = r.implausibility(m) {
-        eprintln!("warning: {context}: implausible trim: {w}");
+        crate::warn!("warning: {context}: implausible trim: {w}");
     }
 }
 
@@ -180,204 +184,255 @@ pub fn trim_cmd(
     Ok(())
 }
 
+/// One rudder angle of a steady-turn sweep: what was asked, what the flaps apply, the trim.
 pub struct TurnPoint {
+    pub rudder_command_deg: f64,
+    /// The rudder as applied (the command limited to where every rudder flap is at its limit).
     pub rudder_deg: f64,
-    pub result: Option<TrimResult>,
+    pub saturated: bool,
+    pub result: Result<TrimResult, String>,
+}
+
+impl TurnPoint {
+    /// Turn radius (m); None in straight flight (zero yaw rate).
+    pub fn radius_m(&self, speed: f64) -> Option<f64> {
+        let r = self.result.as_ref().ok()?;
+        (r.turn_rate_rad_s.abs() > 1e-9).then(|| speed / r.turn_rate_rad_s.abs())
+    }
 }
 
 pub fn turn_sweep(m: &Model, speed: f64, rudders_deg: &[f64]) -> Vec<TurnPoint> {
-    let rad: Vec<f64> = rudders_deg.iter().map(|d| d.to_radians()).collect();
-    trim::steady_turn_sweep(m, speed, &rad)
+    let limit = trim::control_limit(m, TrimVar::Rudder);
+    let applied: Vec<f64> = rudders_deg
+        .iter()
+        .map(|d| {
+            let r = d.to_radians();
+            if limit > 0.0 {
+                r.clamp(-limit, limit)
+            } else {
+                r
+            }
+        })
+        .collect();
+    trim::steady_turn_sweep(m, speed, &applied)
         .into_iter()
-        .zip(rudders_deg)
-        .map(|(r, &d)| {
+        .zip(rudders_deg.iter().zip(&applied))
+        .map(|(r, (&d, &a))| {
+            let saturated = a != d.to_radians();
+            // Unsaturated: the command itself (no degree-radian round trip in the record).
+            let applied_deg = if saturated {
+                (a.to_degrees() * 1e9).round() / 1e9
+            } else {
+                d
+            };
+            if saturated {
+                crate::warn!(
+                    "warning: rudder {d} deg is beyond the flaps' limit: applied at {:.4} deg",
+                    a.to_degrees()
+                );
+            }
             match &r {
-                Err(e) => eprintln!("warning: rudder {d} deg: {}", trim_error(e)),
+                Err(e) => crate::warn!("warning: rudder {d} deg: {}", trim_error(e)),
                 Ok(t) => report_trim(m, &format!("rudder {d} deg"), t),
             }
             TurnPoint {
-                rudder_deg: d,
-                result: r.ok(),
+                rudder_command_deg: d,
+                rudder_deg: applied_deg,
+                saturated,
+                result: r.map_err(|e| trim_error(&e)),
             }
         })
         .collect()
 }
 
-fn opt(v: Option<f64>) -> Value {
-    v.map(Value::from).unwrap_or(Value::Null)
-}
-
+/// The sweep as JSON. Documented nulls: every number of a rudder angle that could not be trimmed
+/// (its reason is in `failed`), and `turn_radius_m` in straight flight (zero yaw rate).
 pub fn turn_json(speed: f64, pts: &[TurnPoint]) -> Value {
     let col = |f: &dyn Fn(&TrimResult) -> f64| {
         pts.iter()
-            .map(|p| opt(p.result.as_ref().map(f)))
+            .map(|p| p.result.as_ref().map(|r| num(f(r))).unwrap_or(Value::Null))
             .collect::<Vec<_>>()
     };
     json!({
         "speed_m_s": speed,
+        "rudder_command_deg": pts.iter().map(|p| p.rudder_command_deg).collect::<Vec<_>>(),
         "rudder_deg": pts.iter().map(|p| p.rudder_deg).collect::<Vec<_>>(),
+        "saturated": pts.iter().map(|p| p.saturated).collect::<Vec<_>>(),
         "yaw_rate_deg_s": col(&|r| r.turn_rate_rad_s.to_degrees()),
-        "turn_radius_m": col(&|r| if r.turn_rate_rad_s.abs() > 1e-9 { speed / r.turn_rate_rad_s.abs() } else { f64::MAX }),
+        "turn_radius_m": pts.iter().map(|p| p.radius_m(speed).map(num).unwrap_or(Value::Null)).collect::<Vec<_>>(),
         "roll_deg": col(&|r| r.phi_rad.to_degrees()),
         "sideslip_deg": col(&|r| r.beta_rad.to_degrees()),
         "thrust_n": col(&|r| r.inputs.thrust_n),
         "elevator_deg": col(&|r| r.inputs.elevator_rad.to_degrees()),
         "trim_aids": pts.iter().map(|p| p.result.as_ref().map(|r| trim_json(r)["trim_aids"].clone()).unwrap_or(Value::Null)).collect::<Vec<_>>(),
+        "failed": pts.iter().filter_map(|p| p.result.as_ref().err().map(|e| json!({"rudder_command_deg": p.rudder_command_deg, "reason": e}))).collect::<Vec<_>>(),
     })
 }
 
 fn turn_outputs(
-    dir: &Path,
-    speed: f64,
+    set: &mut OutputSet,
+    speed: &str,
+    v: f64,
     pts: &[TurnPoint],
-) -> Result<Vec<std::path::PathBuf>, InputError> {
-    ensure_dir(dir)?;
-    let mut f = AtomicFile::create(&dir.join("turn_sweep.csv"))?;
-    let io = |e: std::io::Error| InputError(format!("writing turn_sweep.csv: {e}"));
-    writeln!(
-        f,
-        "rudder_deg,yaw_rate_deg_s,turn_radius_m,roll_deg,sideslip_deg,thrust_n,elevator_deg"
-    )
-    .map_err(io)?;
+) -> Result<(), Failure> {
+    let mut csv = String::from(
+        "rudder_command_deg,rudder_deg,saturated,yaw_rate_deg_s,turn_radius_m,roll_deg,sideslip_deg,thrust_n,elevator_deg\n",
+    );
     for p in pts {
+        let _ = write!(
+            csv,
+            "{},{},{}",
+            p.rudder_command_deg,
+            cell(p.rudder_deg),
+            p.saturated as u8
+        );
         match &p.result {
-            Some(r) => {
-                let radius = if r.turn_rate_rad_s.abs() > 1e-9 {
-                    speed / r.turn_rate_rad_s.abs()
-                } else {
-                    f64::INFINITY
-                };
-                writeln!(
-                    f,
-                    "{},{},{},{},{},{},{}",
-                    p.rudder_deg,
-                    r.turn_rate_rad_s.to_degrees(),
-                    radius,
-                    r.phi_rad.to_degrees(),
-                    r.beta_rad.to_degrees(),
-                    r.inputs.thrust_n,
-                    r.inputs.elevator_rad.to_degrees()
-                )
-                .map_err(io)?;
+            Ok(r) => {
+                let _ = writeln!(
+                    csv,
+                    ",{},{},{},{},{},{}",
+                    cell(r.turn_rate_rad_s.to_degrees()),
+                    p.radius_m(v).map(cell).unwrap_or_default(),
+                    cell(r.phi_rad.to_degrees()),
+                    cell(r.beta_rad.to_degrees()),
+                    cell(r.inputs.thrust_n),
+                    cell(r.inputs.elevator_rad.to_degrees())
+                );
             }
-            None => writeln!(f, "{},,,,,,", p.rudder_deg).map_err(io)?,
+            Err(_) => csv += ",,,,,,\n",
         }
     }
-    let mut files = vec![f.finish()?];
-    let ok: Vec<&TurnPoint> = pts.iter().filter(|p| p.result.is_some()).collect();
-    let x: Vec<f64> = ok.iter().map(|p| p.rudder_deg).collect();
+    set.write("turn_sweep.csv", csv.as_bytes())?;
+    let ok: Vec<(&TurnPoint, &TrimResult)> = pts
+        .iter()
+        .filter_map(|p| p.result.as_ref().ok().map(|r| (p, r)))
+        .collect();
+    let x: Vec<f64> = ok.iter().map(|(p, _)| p.rudder_deg).collect();
+    let ser = |label: &str, f: &dyn Fn(&TrimResult) -> f64| Series {
+        label: label.into(),
+        x: x.clone(),
+        y: ok.iter().map(|(_, r)| f(r)).collect(),
+        markers: true,
+    };
     let fig = Figure {
-        title: format!(
-            "Steady-turn yaw rate at {:.2} m/s (form of Li & Nahon Fig. 16)",
-            speed
-        ),
-        xlabel: "rudder (deg, trailing edge left positive)".into(),
+        title: format!("Steady turns at {speed} (form of Li & Nahon Fig. 16)"),
+        xlabel: "rudder as applied (deg, trailing edge left positive)".into(),
         panels: vec![
             Panel {
                 ylabel: "yaw rate (deg/s)".into(),
-                series: vec![Series {
-                    label: "yaw rate".into(),
-                    x: x.clone(),
-                    y: ok
-                        .iter()
-                        .map(|p| p.result.as_ref().unwrap().turn_rate_rad_s.to_degrees())
-                        .collect(),
-                    markers: false,
-                }],
+                series: vec![ser("yaw rate", &|r| r.turn_rate_rad_s.to_degrees())],
                 log_x: false,
             },
             Panel {
                 ylabel: "angle (deg)".into(),
                 series: vec![
-                    Series {
-                        label: "roll".into(),
-                        x: x.clone(),
-                        y: ok
-                            .iter()
-                            .map(|p| p.result.as_ref().unwrap().phi_rad.to_degrees())
-                            .collect(),
-                        markers: false,
-                    },
-                    Series {
-                        label: "sideslip".into(),
-                        x: x.clone(),
-                        y: ok
-                            .iter()
-                            .map(|p| p.result.as_ref().unwrap().beta_rad.to_degrees())
-                            .collect(),
-                        markers: false,
-                    },
+                    ser("roll", &|r| r.phi_rad.to_degrees()),
+                    ser("sideslip", &|r| r.beta_rad.to_degrees()),
                 ],
                 log_x: false,
             },
         ],
     };
-    files.extend(write_figure(dir, "turn_sweep", &fig)?);
-    Ok(files)
+    write_figure(set, "turn_sweep", &fig)
 }
 
-pub fn turn_cmd(
+/// Trim every rudder angle of a sweep, print the table (or JSON), write the files into `out` if
+/// given. Some angles failed: exit 3 after writing the rest; all failed: exit 2, nothing written.
+pub fn turn_report(
     m: &Model,
+    speed_label: &str,
     speed: f64,
     rudders_deg: &[f64],
-    out: &Path,
+    out: Option<&Path>,
     as_json: bool,
-) -> Result<(), InputError> {
+) -> Result<(), Failure> {
     if speed < trim::HOVER_SPEED_M_S {
-        return Err(InputError(format!(
+        return Err(Failure::Input(format!(
             "--speed: a steady turn needs airspeed (at least {} m/s)",
             trim::HOVER_SPEED_M_S
         )));
     }
     if trim::control_limit(m, TrimVar::Rudder) == 0.0 {
-        eprintln!(
-            "note: no flap of {} responds to the rudder: every steady turn is straight flight",
+        return Err(Failure::Input(format!(
+            "no flap of {} responds to the rudder (no fin has a flap with a rudder gain): there is no rudder to sweep",
             m.spec.name
-        );
-    }
-    let pts = turn_sweep(m, speed, rudders_deg);
-    if pts.iter().all(|p| p.result.is_none()) {
-        return Err(InputError(format!(
-            "no steady turn could be trimmed at {speed} m/s for any rudder angle (each is reported above)"
         )));
     }
-    let files = turn_outputs(out, speed, &pts)?;
+    let pts = turn_sweep(m, speed, rudders_deg);
+    let failed = pts.iter().filter(|p| p.result.is_err()).count();
+    if failed == pts.len() {
+        return Err(Failure::Input(format!(
+            "no steady turn could be trimmed at {speed_label} for any rudder angle (each is reported above); nothing written"
+        )));
+    }
+    let files = match out {
+        Some(dir) => {
+            let mut set = OutputSet::begin(dir)?;
+            turn_outputs(&mut set, speed_label, speed, &pts)?;
+            set.commit()?
+        }
+        None => Vec::new(),
+    };
     let mut v = turn_json(speed, &pts);
     v["files"] = files_json(&files);
     emit(as_json, &v, || {
         let mut s = format!(
-            "Steady turns at {speed} m/s\n{:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
-            "rudder", "yaw rate", "radius", "roll", "sideslip", "thrust"
+            "Steady turns at {speed_label}\n{:>10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
+            "rudder", "applied", "yaw rate", "radius", "roll", "sideslip", "thrust"
         );
         s += &format!(
-            "{:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
-            "deg", "deg/s", "m", "deg", "deg", "N"
+            "{:>10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
+            "deg", "deg", "deg/s", "m", "deg", "deg", "N"
         );
         for p in &pts {
+            let applied = format!("{:.2}{}", p.rudder_deg, if p.saturated { "*" } else { "" });
             match &p.result {
-                Some(r) => {
-                    let radius = if r.turn_rate_rad_s.abs() > 1e-9 {
-                        speed / r.turn_rate_rad_s.abs()
-                    } else {
-                        f64::INFINITY
-                    };
+                Ok(r) => {
                     s += &format!(
-                        "{:10.2} {:14.4} {:14.1} {:10.3} {:10.3} {:10.1}\n",
-                        p.rudder_deg,
+                        "{:10.2} {:>10} {:14.4} {:>14} {:10.3} {:10.3} {:10.1}\n",
+                        p.rudder_command_deg,
+                        applied,
                         r.turn_rate_rad_s.to_degrees(),
-                        radius,
+                        p.radius_m(speed)
+                            .map(|x| format!("{x:.1}"))
+                            .unwrap_or_else(|| "-".into()),
                         r.phi_rad.to_degrees(),
                         r.beta_rad.to_degrees(),
                         r.inputs.thrust_n
                     );
                 }
-                None => s += &format!("{:10.2} {:>14}\n", p.rudder_deg, "no trim"),
+                Err(_) => {
+                    s += &format!(
+                        "{:10.2} {:>10} {:>14}\n",
+                        p.rudder_command_deg, applied, "no trim"
+                    )
+                }
             }
         }
+        if pts.iter().any(|p| p.saturated) {
+            s += "* rudder beyond the flaps' limit, applied at the limit\n";
+        }
+        s += "radius - : straight flight (zero yaw rate)\n";
         s += &wrote(&files);
         s
     });
+    if failed > 0 {
+        return Err(Failure::Partial(format!(
+            "{failed} of {} rudder angles could not be trimmed (each is reported above; their cells are empty)",
+            pts.len()
+        )));
+    }
     Ok(())
+}
+
+pub fn turn_cmd(
+    m: &Model,
+    speed: &SpeedArg,
+    rudders_deg: &[f64],
+    out: Option<&Path>,
+    as_json: bool,
+) -> Result<(), Failure> {
+    turn_report(m, &speed.label(), speed.m_s, rudders_deg, out, as_json)
 }
 
 /// The scenario's vehicle as a model, with the scenario's wind override applied.
@@ -401,12 +456,26 @@ airspeed_m_s,alpha_deg,beta_deg,elevator_deg,rudder_deg,aileron_deg,thrust_n,vec
             h += &format!(",{name}_{c}");
         }
     }
-    h
+    h + COMMAND_COLUMNS
 }
 
-/// One CSV row; also returns (airspeed, alpha, beta) for plotting.
-pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (f64, f64, f64) {
+/// The raw commands (before the actuators' limits) and the saturation flags, appended to every
+/// time-history row; the input columns before them are the commands as applied.
+/// `saturated` is the sum of elevator 1, rudder 2, aileron 4, any flap 8, thrust 16, vectoring 32.
+pub const COMMAND_COLUMNS: &str =
+    ",elevator_cmd_deg,rudder_cmd_deg,aileron_cmd_deg,thrust_cmd_n,vectoring_cmd_deg,saturated";
+
+/// One CSV row of the commands `u`: the inputs as applied, then the raw commands and the
+/// saturation flags; also returns (airspeed, alpha, beta) and the applied inputs' saturation.
+pub fn csv_row(
+    m: &Model,
+    t: f64,
+    s: &State,
+    u: &Inputs,
+    line: &mut String,
+) -> (f64, f64, f64, Saturation) {
     line.clear();
+    let (a, sat) = limits::applied(m, u);
     let air = s.velocity_m_s - m.wind_body(s);
     let v = air.norm();
     let alpha = air.z.atan2(air.x);
@@ -434,11 +503,11 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (
         v,
         alpha.to_degrees(),
         beta.to_degrees(),
-        u.elevator_rad.to_degrees(),
-        u.rudder_rad.to_degrees(),
-        u.aileron_rad.to_degrees(),
-        u.thrust_n,
-        u.vectoring_rad.to_degrees(),
+        a.elevator_rad.to_degrees(),
+        a.rudder_rad.to_degrees(),
+        a.aileron_rad.to_degrees(),
+        a.thrust_n,
+        a.vectoring_rad.to_degrees(),
     ];
     // ryu: shortest round-trip formatting, deterministic and several times faster than Display.
     let mut buf = ryu::Buffer::new();
@@ -454,22 +523,75 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> (
             line.push_str(buf.format(*x));
         }
     }
-    (v, alpha, beta)
+    for x in [
+        u.elevator_rad.to_degrees(),
+        u.rudder_rad.to_degrees(),
+        u.aileron_rad.to_degrees(),
+        u.thrust_n,
+        u.vectoring_rad.to_degrees(),
+    ] {
+        line.push(',');
+        line.push_str(buf.format(x));
+    }
+    line.push(',');
+    line.push_str(&sat.bits().to_string());
+    (v, alpha, beta, sat)
 }
 
-/// Command-line overrides of a scenario's integration settings.
-#[derive(Debug, Clone, Default)]
+/// Command-line overrides of a scenario's integration settings, and the run's limits.
+#[derive(Debug, Clone)]
 pub struct SimOptions {
     pub duration_s: Option<f64>,
     pub step_s: Option<f64>,
     pub integrator: Option<scenario::IntegratorKind>,
     pub tolerance: Option<f64>,
-    /// Fly without writing any file; print the run's statistics and final state.
-    pub no_output: bool,
     pub json: bool,
+    /// Refuse a run whose time history would exceed this many bytes.
+    pub max_output_bytes: f64,
+    /// Refuse a run that would take more steps than this.
+    pub max_steps: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            duration_s: None,
+            step_s: None,
+            integrator: None,
+            tolerance: None,
+            json: false,
+            max_output_bytes: 1024.0 * 1048576.0,
+            max_steps: 1e8,
+        }
+    }
 }
 
 fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
+    if sc.rudders_deg.is_some() {
+        // A turn sweep is a set of trims: no time, no integrator.
+        for (flag, given) in [
+            ("duration", o.duration_s.is_some()),
+            ("step", o.step_s.is_some()),
+            ("integrator", o.integrator.is_some()),
+            ("tolerance", o.tolerance.is_some()),
+        ] {
+            if given {
+                return Err(InputError(format!(
+                    "--{flag}: scenario {} is a steady-turn sweep (a set of trims, no time integration): the flag does not apply",
+                    sc.spec.name
+                )));
+            }
+        }
+        return Ok(());
+    }
+    if let Some(d) = o.duration_s {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(InputError(format!(
+                "--duration: must be a finite number greater than zero, got {d}"
+            )));
+        }
+        sc.duration_s = d;
+    }
     let bad = |flag: &str| {
         InputError(format!(
             "--{flag}: must be a finite number greater than zero"
@@ -483,6 +605,25 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
             sim::Integrator::Adaptive { max_step_s, .. } => max_step_s,
         },
     };
+    if step > sc.duration_s {
+        return Err(InputError(format!(
+            "{}: the step {step} s is longer than the duration {} s",
+            if o.step_s.is_some() {
+                "--step"
+            } else {
+                "step_s"
+            },
+            sc.duration_s
+        )));
+    }
+    if let Some((feature, what)) = sc.plan.shortest_feature_s() {
+        if step > feature {
+            return Err(InputError(format!(
+                "{}: the step {step} s is longer than the shortest feature of the inputs ({what}, {feature} s): the integrator would step over it",
+                if o.step_s.is_some() { "--step" } else { "step_s" },
+            )));
+        }
+    }
     let tol = match (o.tolerance, sc.integrator) {
         (Some(t), _) if !(t.is_finite() && t > 0.0 && t < 1.0) => {
             return Err(InputError("--tolerance: must lie in (0, 1)".into()))
@@ -495,6 +636,11 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
         sim::Integrator::Rk4 { .. } => scenario::IntegratorKind::Rk4,
         sim::Integrator::Adaptive { .. } => scenario::IntegratorKind::Adaptive,
     });
+    if o.tolerance.is_some() && kind == scenario::IntegratorKind::Rk4 {
+        return Err(InputError(
+            "--tolerance: applies to the adaptive integrator only (this run uses RK4; add --integrator adaptive)".into(),
+        ));
+    }
     sc.integrator = match kind {
         scenario::IntegratorKind::Rk4 => sim::Integrator::Rk4 { step_s: step },
         scenario::IntegratorKind::Adaptive => sim::Integrator::Adaptive {
@@ -535,74 +681,163 @@ pub fn initial_condition(m: &Model, sc: &Scenario) -> Result<(State, Inputs), In
     }
 }
 
-pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<(), InputError> {
-    let mut sc = scenario::load(arg, opts.duration_s)?;
+/// Which channels saturated during a run, and when first.
+#[derive(Debug, Clone, Default)]
+pub struct SaturationLog {
+    pub any: Saturation,
+    /// (channel, first time saturated, rows saturated)
+    pub channels: Vec<(&'static str, f64, usize)>,
+}
+
+impl SaturationLog {
+    pub fn add(&mut self, t: f64, s: Saturation) {
+        if !s.any() {
+            return;
+        }
+        self.any = self.any.union(s);
+        for n in s.names() {
+            match self.channels.iter_mut().find(|c| c.0 == n) {
+                Some(c) => c.2 += 1,
+                None => self.channels.push((n, t, 1)),
+            }
+        }
+    }
+
+    pub fn json(&self, rows: usize) -> Value {
+        Value::from(
+            self.channels
+                .iter()
+                .map(|(n, t, k)| json!({"channel": n, "first_time_s": t, "rows": k, "of_rows": rows}))
+                .collect::<Vec<_>>(),
+        )
+    }
+
+    pub fn text(&self, rows: usize) -> String {
+        self.channels
+            .iter()
+            .map(|(n, t, k)| {
+                format!("warning: the {n} command exceeded the actuators' limit (first at t = {t} s, {k} of {rows} recorded rows); the applied value is recorded\n")
+            })
+            .collect()
+    }
+}
+
+/// Bytes per time-history row, at most: every column is a shortest round-trip number of at most
+/// 24 characters (ryu's bound) plus its separator.
+fn row_bytes_bound(m: &Model) -> f64 {
+    25.0 * csv_header(m).split(',').count() as f64
+}
+
+pub fn simulate_cmd(
+    arg: Option<&str>,
+    out: Option<&Path>,
+    opts: &SimOptions,
+) -> Result<(), Failure> {
+    let mut sc = scenario::load(arg, None)?;
     apply_options(&mut sc, opts)?;
     let m = load_model(&sc)?;
     if let Some(rudders) = &sc.rudders_deg {
         let speed = sc.trim_speed().expect("a turn sweep starts from [trim]");
-        let pts = turn_sweep(&m, speed, rudders);
-        let files = turn_outputs(out, speed, &pts)?;
-        println!(
-            "scenario {} ({}): {}: steady-turn sweep of {} rudder angles",
+        if !opts.json {
+            output::out(&format!(
+                "scenario {} ({}): {}: steady-turn sweep of {} rudder angles\n",
+                sc.spec.name,
+                m.spec.name,
+                sc.spec.description,
+                rudders.len()
+            ));
+        }
+        return turn_report(&m, &format!("{speed} m/s"), speed, rudders, out, opts.json);
+    }
+    let steps = sc.integrator.min_steps(sc.duration_s);
+    if steps > opts.max_steps {
+        return Err(Failure::Input(format!(
+            "scenario {}: {} s at a step of {} s is {steps:.3e} steps, more than --max-steps {:.3e}: shorten the duration, lengthen the step or raise --max-steps",
             sc.spec.name,
-            m.spec.name,
-            sc.spec.description,
-            pts.len()
-        );
-        print!("{}", wrote(&files));
-        return Ok(());
+            sc.duration_s,
+            match sc.integrator {
+                sim::Integrator::Rk4 { step_s } => step_s,
+                sim::Integrator::Adaptive { max_step_s, .. } => max_step_s,
+            },
+            opts.max_steps
+        )));
+    }
+    let rows_est = (sc.duration_s / sc.output_interval_s).floor() + 2.0;
+    if out.is_some() {
+        let bytes = rows_est * row_bytes_bound(&m);
+        if bytes > opts.max_output_bytes {
+            return Err(Failure::Input(format!(
+                "scenario {}: the time history would be up to {:.0} MiB ({rows_est:.0} rows every {} s), more than --max-output-mib {:.0}: set output_interval_s in the scenario (e.g. {:.3} s keeps it under the limit), shorten the duration or raise --max-output-mib",
+                sc.spec.name,
+                bytes / 1048576.0,
+                sc.output_interval_s,
+                opts.max_output_bytes / 1048576.0,
+                sc.output_interval_s * bytes / opts.max_output_bytes * 1.01,
+            )));
+        }
     }
     let (start, base) = initial_condition(&m, &sc)?;
     sc.plan.base = base;
-    if opts.no_output {
-        let t0 = std::time::Instant::now();
-        let (last, stats) = sim::fly(&m, &start, &sc.plan, sc.integrator, sc.duration_s)
-            .map_err(|e| InputError(format!("scenario {}: {e}", sc.spec.name)))?;
-        let wall = t0.elapsed().as_secs_f64();
-        let v = json!({
-            "scenario": sc.spec.name, "vehicle": m.spec.name, "duration_s": sc.duration_s,
-            "steps": stats.steps, "rejected_steps": stats.rejected, "derivative_evaluations": stats.derivative_evaluations,
-            "stepping_wall_s": wall, "sim_seconds_per_wall_second": sc.duration_s / wall,
-            "final_state": state_json(&last),
-        });
-        emit(opts.json, &v, || {
-            format!(
-                "scenario {} ({}): {} s simulated in {:.4} s of stepping ({:.0}x real time), {} steps, {} derivative evaluations\n",
-                sc.spec.name, m.spec.name, sc.duration_s, wall, sc.duration_s / wall, stats.steps, stats.derivative_evaluations
-            )
-        });
-        return Ok(());
-    }
-    ensure_dir(out)?;
-    let csv_path = out.join("time_history.csv");
-    let mut csv = AtomicFile::create(&csv_path)?;
-    let progress =
-        std::io::stderr().is_terminal() && sc.duration_s / sc.output_interval_s.min(0.01) > 2e5;
-    let (stats, rows) = record_csv(
-        &m,
-        &start,
-        &sc.plan,
-        sc.integrator,
-        sc.duration_s,
-        sc.output_interval_s,
-        &mut csv,
-        progress,
-    )
-    .map_err(|e| {
-        InputError(format!(
-            "scenario {}: {e} ({})",
+    let fail = |e: String| {
+        Failure::Input(format!(
+            "scenario {}: {e}{}",
             sc.spec.name,
-            csv_path.display()
+            if out.is_some() {
+                " (no output written)"
+            } else {
+                ""
+            }
         ))
-    })?;
-    let dur = sc.duration_s;
-    let mut files = vec![csv.finish()?];
-    files.extend(write_figure(
-        out,
-        "response",
-        &response_figure(&sc, &m, &rows),
-    )?);
+    };
+    let t0 = std::time::Instant::now();
+    let (stats, rec_rows, sat, last, files) = match out {
+        Some(dir) => {
+            let mut set = OutputSet::begin(dir)?;
+            let mut csv = set.create("time_history.csv")?;
+            let progress = std::io::stderr().is_terminal() && rows_est > 2e5;
+            let rec = record_csv(
+                &m,
+                &start,
+                &sc.plan,
+                sc.integrator,
+                sc.duration_s,
+                sc.output_interval_s,
+                &mut csv,
+                progress,
+            )
+            .map_err(fail)?;
+            crate::files::finish(csv, "time_history.csv")?;
+            write_figure(
+                &mut set,
+                "response",
+                &response_figure(&sc, &m, &rec.plot_rows),
+            )?;
+            let files = set.commit()?;
+            (rec.stats, rec.rows, rec.saturation, rec.last, files)
+        }
+        None => {
+            let mut sat = SaturationLog::default();
+            let mut rows = 0usize;
+            let mut last = start;
+            let stats = sim::simulate_sampled(
+                &m,
+                &start,
+                &sc.plan,
+                sc.integrator,
+                sc.duration_s,
+                sc.output_interval_s,
+                |t, s, u| {
+                    sat.add(t, limits::applied(&m, u).1);
+                    rows += 1;
+                    last = *s;
+                    true
+                },
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            (stats, rows, sat, last, Vec::new())
+        }
+    };
+    let wall = t0.elapsed().as_secs_f64();
     let from = match sc.trim_speed() {
         Some(v) => format!("trim at {v} m/s"),
         None => format!(
@@ -610,16 +845,48 @@ pub fn simulate_cmd(arg: Option<&str>, out: &Path, opts: &SimOptions) -> Result<
             start.velocity_m_s.norm()
         ),
     };
-    println!(
-        "scenario {} ({}): {}\n{} s simulated, {} steps ({} rejected), {from}: thrust {:.1} N, elevator {:.3} deg",
-        sc.spec.name, m.spec.name, sc.spec.description, dur, stats.steps, stats.rejected, base.thrust_n, base.elevator_rad.to_degrees()
-    );
-    print!("{}", wrote(&files));
+    let v = json!({
+        "scenario": sc.spec.name, "vehicle": m.spec.name, "duration_s": sc.duration_s,
+        "start": from,
+        "trim_thrust_n": base.thrust_n, "trim_elevator_deg": base.elevator_rad.to_degrees(),
+        "steps": stats.steps, "rejected_steps": stats.rejected, "derivative_evaluations": stats.derivative_evaluations,
+        "rows": rec_rows,
+        "wall_s": wall, "sim_seconds_per_wall_second": num(sc.duration_s / wall),
+        "final_state": state_json(&last),
+        "saturation": sat.json(rec_rows),
+        "files": files_json(&files),
+    });
+    if !opts.json && sat.any.any() {
+        crate::warn!("{}", sat.text(rec_rows).trim_end());
+    }
+    emit(opts.json, &v, || {
+        let mut s = format!(
+            "scenario {} ({}): {}\n{} s simulated in {wall:.3} s, {} steps ({} rejected), {} derivative evaluations; {from}: thrust {:.1} N, elevator {:.3} deg\n",
+            sc.spec.name, m.spec.name, sc.spec.description, sc.duration_s, stats.steps, stats.rejected,
+            stats.derivative_evaluations, base.thrust_n, base.elevator_rad.to_degrees()
+        );
+        if files.is_empty() {
+            s += "no files written (pass --out DIR for time_history.csv and response.svg/.png)\n";
+        }
+        s + &wrote(&files)
+    });
     Ok(())
 }
 
-/// Fly a plan and write the CSV time history (header and one row every `interval_s`) to `w`.
-/// Returns the integrator's statistics and the rows the response plot needs.
+/// What [`record_csv`] gives: statistics, the number of rows written, the saturation log, the
+/// final state, and at most [`PLOT_ROWS`] evenly spaced rows for the response plot.
+pub struct Recording {
+    pub stats: sim::SimStats,
+    pub rows: usize,
+    pub saturation: SaturationLog,
+    pub last: State,
+    pub plot_rows: Vec<[f64; 11]>,
+}
+
+/// The response plot keeps at most about this many rows (memory stays bounded however long the run).
+pub const PLOT_ROWS: usize = 4000;
+
+/// Fly a plan and stream the CSV time history (header, then one row every `interval_s`) to `w`.
 #[allow(clippy::too_many_arguments)]
 pub fn record_csv<W: Write>(
     m: &Model,
@@ -630,101 +897,132 @@ pub fn record_csv<W: Write>(
     interval_s: f64,
     w: &mut W,
     progress: bool,
-) -> Result<(sim::SimStats, Vec<[f64; 11]>), String> {
+) -> Result<Recording, String> {
     writeln!(w, "{}", csv_header(m)).map_err(|e| e.to_string())?;
-    let mut rows: Vec<[f64; 11]> = Vec::with_capacity((duration_s / interval_s) as usize + 2);
-    let mut next_out = 0.0;
+    let rows_est = (duration_s / interval_s).floor() as usize + 2;
+    let stride = rows_est.div_ceil(PLOT_ROWS).max(1);
+    let mut plot_rows: Vec<[f64; 11]> = Vec::with_capacity(rows_est.min(PLOT_ROWS) + 2);
     let mut line = String::new();
     let mut io_err: Option<std::io::Error> = None;
     let mut last_pct = -1;
-    let eps = 1e-9 * interval_s;
-    let stats = sim::simulate(m, initial, plan, integrator, duration_s, |t, s, u| {
-        if t + eps >= next_out || t >= duration_s - eps {
-            let (v, a, b) = csv_row(m, t, s, u, &mut line);
+    let mut k = 0usize;
+    let mut sat = SaturationLog::default();
+    let mut last = *initial;
+    let stats = sim::simulate_sampled(
+        m,
+        initial,
+        plan,
+        integrator,
+        duration_s,
+        interval_s,
+        |t, s, u| {
+            let (v, a, b, st) = csv_row(m, t, s, u, &mut line);
+            sat.add(t, st);
             if let Err(e) = writeln!(w, "{line}") {
                 io_err = Some(e);
                 return false;
             }
-            let (phi, theta, _) = s.euler();
-            rows.push([
-                t,
-                v,
-                a.to_degrees(),
-                b.to_degrees(),
-                s.omega_rad_s.y.to_degrees(),
-                s.omega_rad_s.z.to_degrees(),
-                theta.to_degrees(),
-                phi.to_degrees(),
-                u.elevator_rad.to_degrees(),
-                u.rudder_rad.to_degrees(),
-                u.thrust_n,
-            ]);
-            next_out += interval_s;
-        }
-        if progress {
-            let pct = (100.0 * t / duration_s) as i32;
-            if pct != last_pct {
-                last_pct = pct;
-                eprint!("\r[{:<50}] {pct:3}%", "#".repeat((pct / 2) as usize));
+            let at_end = t >= duration_s - 1e-9 * interval_s;
+            if k % stride == 0 || at_end {
+                let (phi, theta, _) = s.euler();
+                let ap = limits::applied(m, u).0;
+                plot_rows.push([
+                    t,
+                    v,
+                    a.to_degrees(),
+                    b.to_degrees(),
+                    s.omega_rad_s.y.to_degrees(),
+                    s.omega_rad_s.z.to_degrees(),
+                    theta.to_degrees(),
+                    phi.to_degrees(),
+                    ap.elevator_rad.to_degrees(),
+                    ap.rudder_rad.to_degrees(),
+                    ap.thrust_n,
+                ]);
             }
-        }
-        true
-    })
+            k += 1;
+            last = *s;
+            if progress {
+                let pct = (100.0 * t / duration_s) as i32;
+                if pct != last_pct {
+                    last_pct = pct;
+                    let _ = write!(
+                        std::io::stderr(),
+                        "\r[{:<50}] {pct:3}%",
+                        "#".repeat((pct / 2) as usize)
+                    );
+                }
+            }
+            true
+        },
+    )
     .map_err(|e| e.to_string())?;
     if progress {
-        eprintln!();
+        crate::warn!("");
     }
     if let Some(e) = io_err {
-        return Err(e.to_string());
+        return Err(format!("writing time_history.csv: {e}"));
     }
-    Ok((stats, rows))
+    Ok(Recording {
+        stats,
+        rows: k,
+        saturation: sat,
+        last,
+        plot_rows,
+    })
 }
 
 fn response_figure(sc: &Scenario, m: &Model, rows: &[[f64; 11]]) -> Figure {
-    let step = (rows.len() / 3000).max(1);
-    let pick: Vec<&[f64; 11]> = rows.iter().step_by(step).collect();
-    let t: Vec<f64> = pick.iter().map(|r| r[0]).collect();
-    let col = |k: usize| pick.iter().map(|r| r[k]).collect::<Vec<f64>>();
-    let series = |label: &str, k: usize| Series {
-        label: label.into(),
-        x: t.clone(),
-        y: col(k),
-        markers: false,
+    let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let col = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<f64>>();
+    // A trace that is zero throughout (e.g. the yaw rate of a longitudinal run) says nothing and
+    // would only crowd the legend: it is left out, and a panel with no trace is dropped.
+    let series = |label: &str, k: usize| {
+        let y = col(k);
+        y.iter().any(|v| *v != 0.0).then(|| Series {
+            label: label.into(),
+            x: t.clone(),
+            y,
+            markers: false,
+        })
+    };
+    let panel = |ylabel: &str, s: Vec<Option<Series>>| {
+        let series: Vec<Series> = s.into_iter().flatten().collect();
+        (!series.is_empty()).then(|| Panel {
+            ylabel: ylabel.into(),
+            series,
+            log_x: false,
+        })
+    };
+    let from = match sc.trim_speed() {
+        Some(v) => format!(", from trim at {v} m/s"),
+        None => String::new(),
     };
     Figure {
-        title: format!("{} — {}", sc.spec.name, m.spec.name),
+        title: format!("{} — {}{from}", sc.spec.name, m.spec.name),
         xlabel: "time (s)".into(),
-        panels: vec![
-            Panel {
-                ylabel: "rate (deg/s)".into(),
-                series: vec![series("pitch rate q", 4), series("yaw rate r", 5)],
-                log_x: false,
-            },
-            Panel {
-                ylabel: "attitude (deg)".into(),
-                series: vec![series("pitch theta", 6), series("roll phi", 7)],
-                log_x: false,
-            },
-            Panel {
-                ylabel: "air angles (deg)".into(),
-                series: vec![series("alpha", 2), series("beta", 3)],
-                log_x: false,
-            },
-            Panel {
-                ylabel: "airspeed (m/s)".into(),
-                series: vec![series("airspeed", 1)],
-                log_x: false,
-            },
-            Panel {
-                ylabel: "controls (deg)".into(),
-                series: vec![series("elevator", 8), series("rudder", 9)],
-                log_x: false,
-            },
-            Panel {
-                ylabel: "thrust (N)".into(),
-                series: vec![series("thrust", 10)],
-                log_x: false,
-            },
-        ],
+        panels: [
+            panel(
+                "rate (deg/s)",
+                vec![series("pitch rate q", 4), series("yaw rate r", 5)],
+            ),
+            panel(
+                "attitude (deg)",
+                vec![series("pitch theta", 6), series("roll phi", 7)],
+            ),
+            panel(
+                "air angles (deg)",
+                vec![series("alpha", 2), series("beta", 3)],
+            ),
+            panel("airspeed (m/s)", vec![series("airspeed", 1)]),
+            panel(
+                "controls as applied (deg)",
+                vec![series("elevator", 8), series("rudder", 9)],
+            ),
+            panel("thrust as applied (N)", vec![series("thrust", 10)]),
+        ]
+        .into_iter()
+        .flatten()
+        .collect(),
     }
 }

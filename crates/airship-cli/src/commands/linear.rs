@@ -1,16 +1,18 @@
 //! `linearize`, `modes`, `bode`: the linear model, its modes across speed, frequency response.
 
-use crate::files::{ensure_dir, write_atomic};
+use crate::error::Failure;
+use crate::files::OutputSet;
 use crate::input::InputError;
 use crate::output::{emit, files_json, matrix_json, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
+use crate::units::SpeedArg;
 use airship_core::linear::{self, LinearModel, INPUTS, INPUT_UNITS, STATES, STATE_UNITS};
 use airship_core::modes::{self, Mode, SpeedModes};
 use airship_core::trim;
 use airship_core::Model;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
     let (tr, extra) = trim::level_with_fallback(m, speed, None).map_err(|e| {
@@ -80,18 +82,15 @@ fn octave_matrix<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64
 }
 
 /// A.csv, B.csv, C.csv, D.csv (numpy.loadtxt), linear_model.json and linear_model.m (Octave/MATLAB).
-fn write_exports(dir: &Path, lm: &LinearModel, v: &Value) -> Result<Vec<PathBuf>, InputError> {
-    ensure_dir(dir)?;
-    let mut files = vec![
-        write_atomic(&dir.join("A.csv"), csv_matrix(&lm.a).as_bytes())?,
-        write_atomic(&dir.join("B.csv"), csv_matrix(&lm.b).as_bytes())?,
-        write_atomic(&dir.join("C.csv"), csv_matrix(&lm.c).as_bytes())?,
-        write_atomic(&dir.join("D.csv"), csv_matrix(&lm.d).as_bytes())?,
-        write_atomic(
-            &dir.join("linear_model.json"),
-            serde_json::to_string_pretty(v).expect("json").as_bytes(),
-        )?,
-    ];
+fn write_exports(set: &mut OutputSet, lm: &LinearModel, v: &Value) -> Result<(), Failure> {
+    set.write("A.csv", csv_matrix(&lm.a).as_bytes())?;
+    set.write("B.csv", csv_matrix(&lm.b).as_bytes())?;
+    set.write("C.csv", csv_matrix(&lm.c).as_bytes())?;
+    set.write("D.csv", csv_matrix(&lm.d).as_bytes())?;
+    set.write(
+        "linear_model.json",
+        serde_json::to_string_pretty(v).expect("json").as_bytes(),
+    )?;
     let q = |xs: &[&str]| {
         xs.iter()
             .map(|x| format!("'{x}'"))
@@ -113,26 +112,29 @@ fn write_exports(dir: &Path, lm: &LinearModel, v: &Value) -> Result<Vec<PathBuf>
         q(&INPUTS)
     );
     m += "if exist('ss') == 2 || exist('ss') == 5\n  sys = ss(A, B, C, D, 'StateName', state_names, 'InputName', input_names, 'OutputName', state_names);\nend\n";
-    files.push(write_atomic(&dir.join("linear_model.m"), m.as_bytes())?);
-    Ok(files)
+    set.write("linear_model.m", m.as_bytes())
 }
 
 pub fn linearize_cmd(
     m: &Model,
-    speed: f64,
+    speed_arg: &SpeedArg,
     out: Option<&Path>,
     as_json: bool,
-) -> Result<(), InputError> {
+) -> Result<(), Failure> {
+    let speed = speed_arg.m_s;
     let (lm, extra) = linear_at(m, speed)?;
     let mut v = linear_json(&lm, speed, &extra);
     let mut files = Vec::new();
     if let Some(dir) = out {
-        files = write_exports(dir, &lm, &v)?;
-        v["files"] = files_json(&files);
+        let mut set = OutputSet::begin(dir)?;
+        write_exports(&mut set, &lm, &v)?;
+        files = set.commit()?;
     }
+    v["files"] = files_json(&files);
     emit(as_json, &v, || {
         let mut s = format!(
-            "Linear model about level trim at {speed} m/s (states {}; inputs {})\n",
+            "Linear model about level trim at {} (states {}; inputs {})\n",
+            speed_arg.label(),
             STATES.join(" "),
             INPUTS.join(" ")
         );
@@ -175,35 +177,47 @@ fn mode_json(md: &Mode) -> Value {
     })
 }
 
-pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result<(), InputError> {
+pub fn modes_cmd(
+    m: &Model,
+    speeds: &[f64],
+    out: Option<&Path>,
+    as_json: bool,
+) -> Result<(), Failure> {
     if let Some(v) = speeds
         .iter()
         .find(|v| **v < 0.0 || **v > crate::input::MAX_SPEED_M_S)
     {
-        return Err(InputError(format!(
+        return Err(Failure::Input(format!(
             "--speeds: {v} m/s is outside 0..{} m/s (the model's aerodynamics are incompressible)",
             crate::input::MAX_SPEED_M_S
         )));
     }
     let sweep = modes::sweep_partial(m, speeds);
     for e in &sweep.untrimmed {
-        eprintln!("warning: mode sweep: {e} (speed skipped)");
+        crate::warn!("warning: mode sweep: {e} (speed skipped)");
     }
     let r = sweep.speeds;
     if r.is_empty() {
-        return Err(InputError(
-            "mode sweep: no speed of the sweep could be trimmed (each is reported above)".into(),
+        return Err(Failure::Input(
+            "mode sweep: no speed of the sweep could be trimmed (each is reported above); nothing written".into(),
         ));
     }
     for sp in &r {
         if let Some(a) = crate::commands::flight::aid_summary(&sp.trim) {
-            eprintln!(
+            crate::warn!(
                 "note: trim at {} m/s applies an explicit trim aid: {a}",
                 sp.speed_m_s
             );
         }
     }
-    let files = mode_plots(out, m, &r)?;
+    let files = match out {
+        Some(dir) => {
+            let mut set = OutputSet::begin(dir)?;
+            mode_plots(&mut set, m, &r)?;
+            set.commit()?
+        }
+        None => Vec::new(),
+    };
     let v = json!({
         "vehicle": m.spec.name,
         "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
@@ -250,14 +264,19 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
         s += &wrote(&files);
         s
     });
+    if !sweep.untrimmed.is_empty() {
+        return Err(Failure::Partial(format!(
+            "{} of {} speeds could not be trimmed (each is reported above and listed in `untrimmed`)",
+            sweep.untrimmed.len(),
+            speeds.len()
+        )));
+    }
     Ok(())
 }
 
 /// Figs. 19 and 21 (real eigenvalues vs speed; frequency and damping of the oscillations) and
 /// Fig. 20 (Argand diagrams of the eigenvectors at the highest speed).
-fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, InputError> {
-    ensure_dir(dir)?;
-    let mut files = Vec::new();
+fn mode_plots(set: &mut OutputSet, m: &Model, r: &[SpeedModes]) -> Result<(), Failure> {
     for (block, names, fig) in [
         (modes::Block::Longitudinal, modes::LONG_NAMES, "19"),
         (modes::Block::Lateral, modes::LAT_NAMES, "21"),
@@ -311,7 +330,7 @@ fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, I
             xlabel: "speed (m/s)".into(),
             panels,
         };
-        files.extend(write_figure(dir, &format!("modes_{}", block.name()), &f)?);
+        write_figure(set, &format!("modes_{}", block.name()), &f)?;
     }
     if let Some(top) = r.last() {
         let mut panels = Vec::new();
@@ -341,9 +360,9 @@ fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, I
             xlabel: "real part".into(),
             panels,
         };
-        files.extend(write_figure(dir, "eigenvectors", &f)?);
+        write_figure(set, "eigenvectors", &f)?;
     }
-    Ok(files)
+    Ok(())
 }
 
 pub fn state_index(name: &str) -> Result<usize, InputError> {
@@ -364,62 +383,79 @@ pub fn input_index(name: &str) -> Result<usize, InputError> {
     })
 }
 
+/// The frequencies `bode` accepts (rad/s): far beyond any airship mode on both sides, and within
+/// what the complex arithmetic of (jwI - A)^-1 B resolves.
+pub const BODE_RANGE_RAD_S: (f64, f64) = (1e-6, 1e6);
+
 pub fn bode_cmd(
     m: &Model,
-    speed: f64,
+    speed_arg: &SpeedArg,
     input: &str,
     output: &str,
     w: (f64, f64, usize),
-    out: &Path,
+    out: Option<&Path>,
     as_json: bool,
-) -> Result<(), InputError> {
+) -> Result<(), Failure> {
+    let speed = speed_arg.m_s;
     let (i, o) = (input_index(input)?, state_index(output)?);
     let (lm, extra) = linear_at(m, speed)?;
     let freqs = linear::log_grid(w.0, w.1, w.2);
     let (mag, ph) = linear::bode(&lm, i, o, &freqs);
-    // The plot shows the paper's two standard responses (Figs. 17-18) and the requested one.
-    let mut pairs = vec![("elevator", "q"), ("rudder", "r")];
-    if !pairs.contains(&(input, output)) {
-        pairs.push((input, output));
+    if mag.iter().all(|x| *x == f64::NEG_INFINITY) {
+        return Err(Failure::Input(format!(
+            "bode: {input} has no effect on {output} at {} (the transfer function is zero at every frequency); nothing written",
+            speed_arg.label()
+        )));
     }
-    let mut panels = Vec::new();
-    for (pi, po) in &pairs {
-        let (mg, p) = linear::bode(&lm, input_index(pi)?, state_index(po)?, &freqs);
-        panels.push(Panel {
-            ylabel: format!("|{po}/{pi}| (dB)"),
-            series: vec![Series {
-                label: format!("{po}/{pi}"),
-                x: freqs.clone(),
-                y: mg,
-                markers: false,
-            }],
-            log_x: true,
-        });
-        panels.push(Panel {
-            ylabel: format!("phase {po}/{pi} (deg)"),
-            series: vec![Series {
-                label: format!("{po}/{pi}"),
-                x: freqs.clone(),
-                y: p,
-                markers: false,
-            }],
-            log_x: true,
-        });
+    if let Some(k) = mag
+        .iter()
+        .zip(&ph)
+        .position(|(a, b)| !(a.is_finite() && b.is_finite()))
+    {
+        return Err(Failure::Input(format!(
+            "bode: the response {output}/{input} is not finite at {} rad/s (magnitude {} dB); nothing written",
+            freqs[k], mag[k]
+        )));
     }
-    ensure_dir(out)?;
-    let fig = Figure {
-        title: format!(
-            "{} frequency response at {} m/s (form of Li & Nahon Figs. 17-18)",
-            m.spec.name, speed
-        ),
-        xlabel: "frequency (rad/s)".into(),
-        panels,
+    let unit = format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]);
+    let files = match out {
+        Some(dir) => {
+            let mut set = OutputSet::begin(dir)?;
+            let line = |y: Vec<f64>| Series {
+                label: format!("{output}/{input}"),
+                x: freqs.clone(),
+                y,
+                markers: false,
+            };
+            let fig = Figure {
+                title: format!(
+                    "{} {output}/{input} frequency response at {} (form of Li & Nahon Figs. 17-18)",
+                    m.spec.name,
+                    speed_arg.label()
+                ),
+                xlabel: "frequency (rad/s)".into(),
+                panels: vec![
+                    Panel {
+                        ylabel: format!("|{output}/{input}| (dB re 1 {unit})"),
+                        series: vec![line(mag.clone())],
+                        log_x: true,
+                    },
+                    Panel {
+                        ylabel: "phase (deg)".into(),
+                        series: vec![line(ph.clone())],
+                        log_x: true,
+                    },
+                ],
+            };
+            write_figure(&mut set, "bode", &fig)?;
+            set.commit()?
+        }
+        None => Vec::new(),
     };
-    let files = write_figure(out, "bode", &fig)?;
     let v = json!({
         "speed_m_s": speed,
         "input": input, "output": output,
-        "units": format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]),
+        "units": unit,
         "frequency_rad_s": freqs, "magnitude_db": mag, "phase_deg": ph,
         "trim_extra_unknowns": extra_names(&extra),
         "trim_aids": crate::commands::flight::trim_json(&lm.trim)["trim_aids"].clone(),
@@ -429,7 +465,14 @@ pub fn bode_cmd(
         let aids = crate::commands::flight::aid_summary(&lm.trim)
             .map(|a| format!("trim aids: {a}\n"))
             .unwrap_or_default();
-        let mut s = aids + &format!("Frequency response {output}/{input} at {speed} m/s ({} per {})\n{:>14} {:>12} {:>12}\n", STATE_UNITS[o], INPUT_UNITS[i], "rad/s", "dB", "deg");
+        let mut s = aids
+            + &format!(
+                "Frequency response {output}/{input} at {} ({unit})\n{:>14} {:>12} {:>12}\n",
+                speed_arg.label(),
+                "rad/s",
+                "dB",
+                "deg"
+            );
         let step = (freqs.len() / 25).max(1);
         for k in (0..freqs.len()).step_by(step) {
             s += &format!("{:14.5} {:12.4} {:12.3}\n", freqs[k], mag[k], ph[k]);

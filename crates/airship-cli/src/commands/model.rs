@@ -168,6 +168,12 @@ pub fn forces(
         velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians()) + m.wind_ned,
         ..State::rest()
     };
+    // The forces are those of the commands as applied (every term clamps at its actuator);
+    // both the commands and what was applied are reported, with the saturated channels.
+    let (applied, sat) = airship_core::limits::applied(m, inputs);
+    for n in sat.names() {
+        crate::warn!("warning: the {n} command is beyond what the actuators can do: it is applied at the limit (see `controls` and `saturated`)");
+    }
     let t = m.terms(&s, inputs);
     let mut terms = serde_json::Map::new();
     for (n, w) in t.named() {
@@ -190,6 +196,11 @@ pub fn forces(
     let v = json!({
         "speed_m_s": speed, "alpha_deg": alpha_deg, "beta_deg": beta_deg,
         "axes": "body (x forward, y starboard, z down), moments about the CV",
+        "controls": {
+            "commanded": {"elevator_deg": inputs.elevator_rad.to_degrees(), "rudder_deg": inputs.rudder_rad.to_degrees(), "thrust_n": inputs.thrust_n},
+            "applied": {"elevator_deg": applied.elevator_rad.to_degrees(), "rudder_deg": applied.rudder_rad.to_degrees(), "thrust_n": applied.thrust_n},
+        },
+        "saturated": sat.names(),
         "terms": terms,
         "fins": fins,
         "total": wrench_json(&total),

@@ -12,7 +12,8 @@
 
 use crate::commands::flight::{load_model, trim_level};
 use crate::commands::model::aero_coefficients;
-use crate::files::{ensure_dir, write_atomic};
+use crate::error::Failure;
+use crate::files::OutputSet;
 use crate::input::{self, InputError};
 use crate::output::{files_json, wrote};
 use crate::plot::{Figure, Panel, Series};
@@ -1894,15 +1895,13 @@ fn text_table(rep: &Report) -> String {
 }
 
 /// `airship validate [--json] [--out DIR]`: returns the process exit code (0 or 1).
-pub fn validate_cmd(out: Option<&Path>, as_json: bool) -> Result<i32, InputError> {
-    if let Some(dir) = out {
-        ensure_dir(dir)?;
-    }
+pub fn validate_cmd(out: Option<&Path>, as_json: bool) -> Result<i32, Failure> {
+    let mut set = out.map(OutputSet::begin).transpose()?;
     let rep = run_checks()?;
     let mut files: Vec<PathBuf> = Vec::new();
-    if let Some(dir) = out {
-        let html = html_report(&rep);
-        files.push(write_atomic(&dir.join("validation.html"), html.as_bytes())?);
+    if let Some(mut set) = set.take() {
+        set.write("validation.html", html_report(&rep).as_bytes())?;
+        files = set.commit()?;
     }
     let (p, f, k) = counts(&rep.verdicts);
     if as_json {
@@ -1914,9 +1913,9 @@ pub fn validate_cmd(out: Option<&Path>, as_json: bool) -> Result<i32, InputError
             "vehicles": rep.vehicles.iter().map(|(n, d)| json!({"name": n, "description": d})).collect::<Vec<_>>(),
             "files": files_json(&files),
         });
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        crate::output::out(&(serde_json::to_string_pretty(&v).expect("json") + "\n"));
     } else {
-        print!("{}{}", text_table(&rep), wrote(&files));
+        crate::output::out(&format!("{}{}", text_table(&rep), wrote(&files)));
     }
     Ok(exit_code(&rep.verdicts))
 }
