@@ -53,6 +53,7 @@ pub struct FinSpec {
     pub name: String,
     /// Roll position Phi_F (deg): the angle from the body's downward z axis to the fin's span,
     /// positive towards starboard: 0 = lower (ventral), 90 = starboard, 180 = upper, 270 = port.
+    /// Within [-360, 360] (one turn either way; any angle has a name in that range).
     pub roll_angle_deg: f64,
     pub root_chord_m: f64,
     pub tip_chord_m: f64,
@@ -224,6 +225,16 @@ fn err(field: impl Into<String>, message: impl Into<String>) -> SpecError {
     }
 }
 
+/// A number for a message: plain in the usual range, in exponent form when huge or tiny (so 1e308
+/// is not printed with 309 digits).
+pub(crate) fn show(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 fn finite(field: &str, v: f64) -> Result<f64, SpecError> {
     if v.is_finite() {
         Ok(v)
@@ -237,7 +248,10 @@ fn positive(field: &str, v: f64) -> Result<f64, SpecError> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(err(field, format!("must be greater than zero, got {v}")))
+        Err(err(
+            field,
+            format!("must be greater than zero, got {}", show(v)),
+        ))
     }
 }
 
@@ -246,7 +260,7 @@ fn non_negative(field: &str, v: f64) -> Result<f64, SpecError> {
     if v >= 0.0 {
         Ok(v)
     } else {
-        Err(err(field, format!("must not be negative, got {v}")))
+        Err(err(field, format!("must not be negative, got {}", show(v))))
     }
 }
 
@@ -255,7 +269,10 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, SpecError> {
     if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(err(field, format!("must lie in [{lo}, {hi}], got {v}")))
+        Err(err(
+            field,
+            format!("must lie in [{lo}, {hi}], got {}", show(v)),
+        ))
     }
 }
 
@@ -312,7 +329,7 @@ impl VehicleSpec {
         }
         for (i, f) in self.fins.iter().enumerate() {
             let p = |k: &str| format!("fins[{i}].{k}");
-            finite(&p("roll_angle_deg"), f.roll_angle_deg)?;
+            in_range(&p("roll_angle_deg"), f.roll_angle_deg, -360.0, 360.0)?;
             positive(&p("root_chord_m"), f.root_chord_m)?;
             non_negative(&p("tip_chord_m"), f.tip_chord_m)?;
             positive(&p("span_m"), f.span_m)?;
@@ -322,11 +339,36 @@ impl VehicleSpec {
             let tip_le = le + f.span_m * f.le_sweep_deg.to_radians().tan();
             let start = le.min(tip_le);
             let end = (le + f.root_chord_m).max(tip_le + f.tip_chord_m);
-            if start < 0.0 || end > l {
+            let mm = |x: f64| {
+                if x.abs() < 1e12 {
+                    format!("{:.3}", x)
+                } else {
+                    show(x)
+                }
+            };
+            if le < 0.0 || le + f.root_chord_m > l {
                 return Err(err(
                     p("root_le_station_m"),
                     format!(
-                        "the fin spans stations {start:.3}..{end:.3} m, outside the hull (0..{l} m)"
+                        "the fin's root spans stations {}..{} m, outside the hull (0..{l} m)",
+                        mm(le),
+                        mm(le + f.root_chord_m)
+                    ),
+                ));
+            }
+            if start < 0.0 || end > l {
+                // The root lies on the hull: the span (with the sweep and tip chord) takes the tip
+                // beyond it.
+                return Err(err(
+                    p("span_m"),
+                    format!(
+                        "the fin spans stations {}..{} m, outside the hull (0..{l} m): its tip \
+                         (span {} m, leading-edge sweep {} deg, tip chord {} m) lies beyond the hull's length",
+                        mm(start),
+                        mm(end),
+                        show(f.span_m),
+                        f.le_sweep_deg,
+                        show(f.tip_chord_m)
                     ),
                 ));
             }
@@ -370,6 +412,23 @@ impl VehicleSpec {
         for (k, v) in m.cg_m.iter().enumerate() {
             finite(&format!("mass.cg_m[{k}]"), *v)?;
         }
+        // The mass includes the envelope and the gas inside it, and the gondola hangs close under
+        // it, so a real airship's CG lies within the hull. A CG outside the cylinder enclosing the
+        // hull (radius max_diameter_m / 2) is a typo, and beyond the model (a rigid hull). The
+        // station along the hull is checked by `Model::new`, which knows where the CV is.
+        let radial = m.cg_m[1].hypot(m.cg_m[2]);
+        let r_max = 0.5 * h.max_diameter_m;
+        if radial > r_max {
+            return Err(err(
+                "mass.cg_m",
+                format!(
+                    "the CG lies {} m from the hull's axis, outside the hull (largest radius {} \
+                     m): the mass includes the envelope and its gas, so the CG lies within the hull",
+                    show(radial),
+                    show(r_max)
+                ),
+            ));
+        }
         let j = &m.inertia_kg_m2;
         let (a, b, c) = (
             positive("mass.inertia_kg_m2.ixx", j.ixx)?,
@@ -393,12 +452,17 @@ impl VehicleSpec {
             positive(&p("max_thrust_n"), t.max_thrust_n)?;
             in_range(&p("share"), t.share, 0.0, 1.0)?;
             in_range(&p("vector_min_deg"), t.vector_min_deg, -180.0, 180.0)?;
-            in_range(
-                &p("vector_max_deg"),
-                t.vector_max_deg,
-                t.vector_min_deg,
-                180.0,
-            )?;
+            in_range(&p("vector_max_deg"), t.vector_max_deg, -180.0, 180.0)?;
+            if t.vector_max_deg < t.vector_min_deg {
+                return Err(err(
+                    p("vector_max_deg"),
+                    format!(
+                        "vector_max_deg ({}) must not be below vector_min_deg ({})",
+                        show(t.vector_max_deg),
+                        show(t.vector_min_deg)
+                    ),
+                ));
+            }
         }
         let ae = &self.aerodynamics;
         non_negative(
