@@ -10,7 +10,7 @@ use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
-use crate::vehicle::{FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
+use crate::vehicle::{show, FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// One fin with everything its terms need.
@@ -126,6 +126,37 @@ fn steiner(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
     m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
 }
 
+fn spec_err(field: impl Into<String>, message: impl Into<String>) -> SpecError {
+    SpecError {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// A fin whose geometry overflows: its chordwise table when it has one with huge values, otherwise
+/// its span (the one fin size not bounded by the hull).
+fn fin_size_err(spec: &VehicleSpec, i: usize) -> SpecError {
+    let f = &spec.fins[i];
+    match &f.chordwise {
+        crate::vehicle::ChordwiseSpec::Table { dcp_dalpha, .. }
+            if dcp_dalpha.iter().any(|v| v.abs() > 1e100) =>
+        {
+            spec_err(
+                format!("fins[{i}].chordwise.dcp_dalpha"),
+                "far too large: the fin's loading integral overflows finite arithmetic",
+            )
+        }
+        _ => spec_err(
+            format!("fins[{i}].span_m"),
+            format!(
+                "{} m is far too large: the fin's geometry integrals are non-finite (they \
+                 overflow finite arithmetic)",
+                show(f.span_m)
+            ),
+        ),
+    }
+}
+
 impl Model {
     pub fn new(spec: &VehicleSpec) -> Result<Model, SpecError> {
         spec.validate()?;
@@ -134,6 +165,51 @@ impl Model {
             spec.hull.max_diameter_m,
             &spec.hull.profile,
         );
+        // Finite but absurd sizes overflow (or underflow) the hull's integrals: name the size.
+        let (l, d) = (spec.hull.length_m, spec.hull.max_diameter_m);
+        if hull.volume_m3.is_finite() && hull.volume_m3 <= 0.0 {
+            return Err(spec_err(
+                "hull.max_diameter_m",
+                format!(
+                    "a {} x {} m hull is far too small: its volume underflows to zero",
+                    show(l),
+                    show(d)
+                ),
+            ));
+        }
+        if ![
+            hull.volume_m3,
+            hull.cv_from_nose_m,
+            hull.volume_second_moment_m5,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+        {
+            return Err(spec_err(
+                "hull.length_m",
+                format!(
+                    "a {} x {} m hull is far too large: its volume and moments are non-finite \
+                     (they overflow finite arithmetic)",
+                    show(l),
+                    show(d)
+                ),
+            ));
+        }
+        // The CG's station along the hull (its distance from the axis is checked by `validate`).
+        let cg_station = hull.cv_from_nose_m - spec.mass.cg_m[0];
+        if !(0.0..=l).contains(&cg_station) {
+            return Err(spec_err(
+                "mass.cg_m[0]",
+                format!(
+                    "the CG (x = {} m, station {} m from the nose) lies outside the hull's \
+                     length (stations 0..{l} m, the CV at {:.3} m): the mass includes the \
+                     envelope and its gas, so the CG lies within the hull",
+                    show(spec.mass.cg_m[0]),
+                    show((cg_station * 1e3).round() / 1e3),
+                    hull.cv_from_nose_m
+                ),
+            ));
+        }
         let env = &spec.environment;
         let rho = env.air_density_kg_m3;
         let lamb = factors::lamb(hull.fineness());
@@ -149,12 +225,55 @@ impl Model {
             InertiaPoint::Cv => stated,
             InertiaPoint::Cg => stated + steiner(m, &cg),
         };
-        let inertia_cg = inertia_cv - steiner(m, &cg);
-        if inertia_cg.symmetric_eigenvalues().min() <= 0.0 {
-            return Err(SpecError {
-                field: "mass.inertia_kg_m2".into(),
-                message: "the inertia tensor about the CG is not positive definite".into(),
-            });
+        let inertia_cg = match spec.mass.inertia_about {
+            InertiaPoint::Cv => stated - steiner(m, &cg),
+            InertiaPoint::Cg => stated,
+        };
+        // m times the CG offset (the mass matrix's coupling) and m |cg|^2 (the parallel-axis
+        // shift) must stay finite: the CG lies within the hull, so only the mass can overflow them.
+        let coupling = m * cg.amax();
+        if !(coupling.is_finite() && (coupling * cg.amax()).is_finite()) {
+            return Err(spec_err(
+                "mass.total_kg",
+                format!(
+                    "{} kg is far too large: with the CG {} m from the CV the mass matrix \
+                     (m times the CG offset, and its square) overflows finite arithmetic",
+                    show(m),
+                    show(cg.norm())
+                ),
+            ));
+        }
+        if !(inertia_cv.iter().chain(inertia_cg.iter())).all(|v| v.is_finite()) {
+            return Err(spec_err(
+                "mass.inertia_kg_m2",
+                "far too large: the tensor moved between the CG and the CV overflows finite arithmetic",
+            ));
+        }
+        // No body whose mass lies within the hull's extent of its CG has a moment above
+        // m (L^2 + D^2), the whole mass at that distance (a real airship's are about 0.05 m L^2).
+        let i_max = m * (l * l + d * d);
+        for (k, name) in ["ixx", "iyy", "izz"].iter().enumerate() {
+            let i_k = inertia_cg[(k, k)];
+            if i_k > i_max {
+                return Err(spec_err(
+                    format!("mass.inertia_kg_m2.{name}"),
+                    format!(
+                        "far too large: {} kg m^2 about the CG exceeds m (L^2 + D^2) = {} kg m^2, \
+                         the whole mass at the hull's length and diameter from the CG",
+                        show(i_k),
+                        show(i_max)
+                    ),
+                ));
+            }
+        }
+        // Scaled to its largest entry, so that huge (finite) components cannot overflow the
+        // eigenvalue computation into NaN and slip through.
+        let scale = inertia_cg.amax();
+        if !((inertia_cg / scale).symmetric_eigenvalues().min() > 0.0) {
+            return Err(spec_err(
+                "mass.inertia_kg_m2",
+                "the inertia tensor about the CG is not positive definite",
+            ));
         }
         let mut mass_matrix = Matrix6::zeros();
         mass_matrix
@@ -184,6 +303,29 @@ impl Model {
         let added_mass_fins =
             added_mass::fin_matrix(&geoms, &hull, rho, ae.fin_added_mass_efficiency);
         let added_mass = added_mass_hull + added_mass_fins;
+        for (i, g) in geoms.iter().enumerate() {
+            if !(g.area_m2.is_finite() && g.int_0.is_finite()) {
+                return Err(fin_size_err(spec, i));
+            }
+        }
+        if !added_mass_fins.iter().all(|v| v.is_finite()) {
+            // The largest fin, when it is absurd; otherwise the density.
+            let big = (0..geoms.len())
+                .max_by(|&a, &b| geoms[a].area_m2.total_cmp(&geoms[b].area_m2))
+                .filter(|&i| geoms[i].area_m2 > 1e50);
+            if let Some(i) = big {
+                return Err(fin_size_err(spec, i));
+            }
+        }
+        if !added_mass.iter().all(|v| v.is_finite()) {
+            return Err(spec_err(
+                "environment.air_density_kg_m3",
+                format!(
+                    "{} kg/m^3 is far too large: the added mass overflows finite arithmetic",
+                    show(rho)
+                ),
+            ));
+        }
         let coupling_added_mass = match ae.fin_added_mass_coupling {
             FinAddedMassCoupling::Paper => added_mass,
             FinAddedMassCoupling::MassMatrixOnly => added_mass_hull,
@@ -286,26 +428,35 @@ impl Model {
             .collect();
 
         let derived = [
-            hull.volume_m3,
-            hull.cv_from_nose_m,
-            hull.volume_second_moment_m5,
             crossflow.forward.int_2r_x,
             crossflow.forward.int_ds_x,
             crossflow.reverse.int_2r_x,
             crossflow.reverse.int_ds_x,
         ];
-        if !derived.iter().all(|v| v.is_finite())
-            || !total_mass_inverse.iter().all(|v| v.is_finite())
-            || !fins.iter().all(|f| {
-                f.downwash.int_h_m2.is_finite()
-                    && f.reverse.downwash.int_h_m2.is_finite()
-                    && f.aero.geom.int_0.is_finite()
-            })
-        {
-            return Err(SpecError {
-                field: "hull".into(),
-                message: "the sizes, masses or densities give non-finite derived quantities (a value is far too large or too small)".into(),
-            });
+        if !derived.iter().all(|v| v.is_finite()) {
+            return Err(spec_err(
+                "hull.length_m",
+                format!(
+                    "a {} x {} m hull is far too large: its crossflow integrals are non-finite \
+                     (they overflow finite arithmetic)",
+                    show(l),
+                    show(d)
+                ),
+            ));
+        }
+        if let Some(i) = fins.iter().position(|f| {
+            !(f.downwash.int_h_m2.is_finite()
+                && f.reverse.downwash.int_h_m2.is_finite()
+                && f.aero.geom.int_0.is_finite())
+        }) {
+            return Err(fin_size_err(spec, i));
+        }
+        if !total_mass_inverse.iter().all(|v| v.is_finite()) {
+            return Err(spec_err(
+                "mass",
+                "the total mass matrix M + M_A has a non-finite inverse (a mass or inertia is far \
+                 too large or too small for finite arithmetic)",
+            ));
         }
         Ok(Model {
             spec: spec.clone(),
