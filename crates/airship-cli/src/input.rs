@@ -117,6 +117,38 @@ fn segments(path: &str) -> Vec<(String, Option<usize>)> {
         .collect()
 }
 
+/// A table header's segments, with the element index of every array of tables it lies in: in TOML
+/// `[fins.control]` after the second `[[fins]]` belongs to `fins[1]`. `counts` holds how many
+/// elements each array (by its resolved name, e.g. `fins` or `fins[1].points`) has so far.
+fn header_segments(
+    name: &str,
+    array: bool,
+    counts: &mut std::collections::HashMap<String, usize>,
+) -> Vec<(String, Option<usize>)> {
+    let mut out: Vec<(String, Option<usize>)> = Vec::new();
+    let parts: Vec<&str> = name.split('.').map(str::trim).collect();
+    for (k, part) in parts.iter().enumerate() {
+        let mut resolved = out
+            .iter()
+            .map(|(n, i)| match i {
+                Some(i) => format!("{n}[{i}]"),
+                None => n.clone(),
+            })
+            .collect::<Vec<_>>();
+        resolved.push(part.to_string());
+        let key = resolved.join(".");
+        let index = if array && k + 1 == parts.len() {
+            let n = counts.entry(key).or_insert(0);
+            *n += 1;
+            Some(*n - 1)
+        } else {
+            counts.get(&key).map(|n| n - 1)
+        };
+        out.push((part.to_string(), index));
+    }
+    out
+}
+
 /// Line (1-based) where a dotted field path is written, by a scan of table headers and keys.
 /// Returns None when the field is not written in the file (e.g. a missing or defaulted field).
 pub fn locate(text: &str, path: &str) -> Option<usize> {
@@ -124,49 +156,56 @@ pub fn locate(text: &str, path: &str) -> Option<usize> {
     let mut header: Vec<(String, Option<usize>)> = Vec::new();
     let mut counts: std::collections::HashMap<String, usize> = Default::default();
     let mut best: Option<(usize, usize)> = None; // (matched depth, line)
+                                                 // Names agree, and indices where both are given.
+    let agree = |h: &(String, Option<usize>), s: &(String, Option<usize>)| {
+        h.0 == s.0 && (h.1.is_none() || s.1.is_none() || h.1 == s.1)
+    };
+    let mut consider = |depth: usize, line: usize| {
+        if best.is_none_or(|(d, _)| depth > d) {
+            best = Some((depth, line));
+        }
+    };
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
-        if line.starts_with("[[") {
-            let name = line
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim()
-                .to_string();
-            let n = counts.entry(name.clone()).or_insert(0);
-            header = name.split('.').map(|s| (s.to_string(), None)).collect();
-            if let Some(last) = header.last_mut() {
-                last.1 = Some(*n);
-            }
-            *n += 1;
-            continue;
-        }
         if line.starts_with('[') {
-            let name = line.trim_matches(|c| c == '[' || c == ']').trim();
-            header = name.split('.').map(|s| (s.to_string(), None)).collect();
+            let array = line.starts_with("[[");
+            let name = line
+                .split('#')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim();
+            header = header_segments(name, array, &mut counts);
+            // A table written as its own header (`[hull.profile]`) is located there.
+            if header.len() == segs.len() && header.iter().zip(&segs).all(|(h, s)| agree(h, s)) {
+                consider(segs.len(), i + 1);
+            }
             continue;
         }
         let Some(eq) = line.find('=') else { continue };
-        let key = line[..eq].trim();
+        // A dotted key (`control.chord_ratio = 1`) continues the header's path.
+        let key: Vec<&str> = line[..eq].split('.').map(str::trim).collect();
         // The header must be a prefix of the path (indices must agree where given).
-        if header.len() >= segs.len() {
+        if header.len() + key.len() > segs.len() {
             continue;
         }
-        let prefix_ok = header
+        let prefix_ok = header.iter().zip(&segs).all(|(h, s)| agree(h, s));
+        let key_ok = key
             .iter()
-            .zip(&segs)
-            .all(|(h, s)| h.0 == s.0 && (h.1.is_none() || s.1.is_none() || h.1 == s.1));
-        if !prefix_ok || key != segs[header.len()].0 {
+            .zip(&segs[header.len()..])
+            .all(|(k, s)| *k == s.0);
+        if !prefix_ok || !key_ok {
             continue;
         }
         // Deeper parts of the path written inline on this line count as a better match.
-        let mut depth = header.len() + 1;
-        for s in &segs[header.len() + 1..] {
+        let mut depth = header.len() + key.len();
+        for s in &segs[depth..] {
             if line[eq..].contains(&s.0) {
                 depth += 1;
             }
         }
-        if best.is_none_or(|(d, _)| depth > d) {
-            best = Some((depth, i + 1));
-        }
+        consider(depth, i + 1);
     }
     best.map(|(_, l)| l)
 }
@@ -191,10 +230,17 @@ pub fn parse_speed(s: &str) -> Result<f64, String> {
         .trim()
         .parse()
         .map_err(|_| format!("`{s}` is not a speed (a number in m/s, or with kt, km/h, m/s)"))?;
-    if !v.is_finite() || v < 0.0 {
-        return Err(format!("`{s}`: a speed must be finite and not negative"));
+    if !v.is_finite() {
+        return Err(format!("`{s}`: a speed must be a finite number"));
     }
-    let ms = v * factor;
+    if v < 0.0 {
+        return Err(format!(
+            "`{s}`: a speed must not be negative (it is the airspeed's magnitude; the flow's \
+             direction comes from the angles)"
+        ));
+    }
+    // +0.0 for "-0", so that no "-0" is printed.
+    let ms = v * factor + 0.0;
     if ms > MAX_SPEED_M_S {
         return Err(format!("`{s}`: above {MAX_SPEED_M_S} m/s, outside the model (its aerodynamics are incompressible)"));
     }
@@ -221,7 +267,29 @@ pub fn parse_range(s: &str) -> Result<Vec<f64>, String> {
     if n > 100_000 {
         return Err(format!("`{s}`: more than 100000 points"));
     }
-    Ok((0..=n).map(|i| a + i as f64 * st).collect())
+    // Each value rounded to the decimals written in A, B and STEP, so that 50:51:0.1 gives 50.4,
+    // not 50.400000000000006.
+    let places = parts.iter().map(|p| decimals(p.trim())).max().unwrap_or(0);
+    Ok((0..=n)
+        .map(|i| round_to(a + i as f64 * st, places))
+        .collect())
+}
+
+/// The number of decimal places a number is written with: "0.25" 2, "1e-1" 1, "2.5e1" 0, "50" 0
+/// (at most 17, the most an f64 carries).
+fn decimals(s: &str) -> usize {
+    let (mantissa, exp) = match s.find(['e', 'E']) {
+        Some(i) => (&s[..i], s[i + 1..].parse::<i64>().unwrap_or(0)),
+        None => (s, 0),
+    };
+    let frac = mantissa.split_once('.').map_or(0, |(_, f)| f.len()) as i64;
+    (frac - exp).clamp(0, 17) as usize
+}
+
+/// x rounded to `places` decimals (as printed, the nearest f64 to the decimal).
+fn round_to(x: f64, places: usize) -> f64 {
+    let v: f64 = format!("{x:.places$}").parse().unwrap_or(x);
+    v + 0.0 // no -0
 }
 
 #[cfg(test)]
@@ -254,6 +322,58 @@ mod tests {
         );
         assert!(parse_range("1:0:1").is_err() && parse_range("0:1:0").is_err());
     }
+
+    #[test]
+    fn negative_speeds_say_so() {
+        let e = parse_speed("-5").unwrap_err();
+        assert!(e.contains("must not be negative"), "{e}");
+        assert!(parse_speed("inf").unwrap_err().contains("finite"));
+        assert_eq!(parse_speed("-0").unwrap().to_bits(), 0.0f64.to_bits());
+    }
+
+    #[test]
+    fn item09_sweep_values_are_exact_decimals() {
+        // Each value is the decimal it stands for (the nearest f64), not a + i step's rounding.
+        let v = parse_range("50:51:0.1").unwrap();
+        assert_eq!(v.len(), 11);
+        assert_eq!(v[4], 50.4);
+        for (i, x) in v.iter().enumerate() {
+            let want: f64 = format!("{}.{}", 50 + i / 10, i % 10).parse().unwrap();
+            assert_eq!(*x, want, "value {i}");
+        }
+        assert_eq!(parse_range("0:0.3:1e-1").unwrap(), vec![0.0, 0.1, 0.2, 0.3]);
+        assert_eq!(
+            parse_range("-0.3:0:0.1").unwrap(),
+            vec![-0.3, -0.2, -0.1, 0.0]
+        );
+        assert_eq!(parse_range("0:20:2.5e0").unwrap()[3], 7.5);
+        assert_eq!(
+            parse_range("0:2e3:5e2").unwrap(),
+            vec![0.0, 500.0, 1000.0, 1500.0, 2000.0]
+        );
+    }
+
+    #[test]
+    fn decimals_count_the_written_places() {
+        assert_eq!(decimals("0.25"), 2);
+        assert_eq!(decimals("1e-1"), 1);
+        assert_eq!(decimals("2.5E1"), 0);
+        assert_eq!(decimals("1.5e-3"), 4);
+        assert_eq!(decimals("7"), 0);
+    }
+
+    #[test]
+    fn locates_keys_in_sub_tables_of_arrays_of_tables() {
+        // Issue 16: `[fins.control]` belongs to the latest `[[fins]]`.
+        let text = "[[fins]]\nspan_m = 1\n[fins.control]\nchord_ratio = 0.4\n[[fins]]\nspan_m = 2\n[fins.control]\nchord_ratio = 1.4\n[[thrusters]]\nname = \"a\"\n[hull.profile]\nkind = \"table\"\n[[fins]]\ncontrol.chord_ratio = 3\n";
+        assert_eq!(locate(text, "fins[0].control.chord_ratio"), Some(4));
+        assert_eq!(locate(text, "fins[1].control.chord_ratio"), Some(8));
+        assert_eq!(locate(text, "fins[1].span_m"), Some(6));
+        assert_eq!(locate(text, "fins[1].control"), Some(7));
+        assert_eq!(locate(text, "hull.profile"), Some(11));
+        assert_eq!(locate(text, "fins[2].control.chord_ratio"), Some(14));
+        assert_eq!(locate(text, "thrusters[0].name"), Some(10));
+    }
 }
 
 /// An A:B:STEP argument (a newtype so clap takes it as one value).
@@ -278,14 +398,28 @@ impl Csv {
     pub fn read(path: &str, what: &str) -> Result<Csv, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{path}: cannot read {what}: {e}"))?;
+        // Spreadsheets write a UTF-8 byte-order mark and CRLF line endings: accept both.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let mut lines = text
             .lines()
+            .map(|l| l.trim_end_matches('\r'))
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
         let (h, header) = lines
             .next()
             .ok_or_else(|| format!("{path}: the {what} is empty"))?;
         let names: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+        // A repeated column would be summed or overwritten, depending on its reader: refuse it.
+        for (j, n) in names.iter().enumerate() {
+            if let Some(k) = names[..j].iter().position(|m| m == n) {
+                return Err(format!(
+                    "{path}: line {}: column {} `{n}` repeats column {} (each column may appear once)",
+                    h + 1,
+                    j + 1,
+                    k + 1
+                ));
+            }
+        }
         let mut rows = Vec::new();
         for (i, l) in lines {
             let cells: Vec<String> = l.split(',').map(|c| c.trim().to_string()).collect();
