@@ -334,6 +334,13 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
                         ),
                     )
                 })?;
+                if let Some(j) = aids.iter().position(|v| *v == TrimVar::Aid(axis)) {
+                    return Err(err(
+                        &src,
+                        &format!("trim.aids[{i}]"),
+                        format!("`{a}` repeats trim.aids[{j}] (each aid axis may be given once)"),
+                    ));
+                }
                 aids.push(TrimVar::Aid(axis));
             }
             (
@@ -503,7 +510,21 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
     };
     let speed_hold = match &spec.speed_hold {
         Some(h) => Some(SpeedHold {
-            gain_n_per_m_s: finite(&src, "speed_hold.gain_n_per_m_s", h.gain_n_per_m_s)?,
+            gain_n_per_m_s: {
+                let g = finite(&src, "speed_hold.gain_n_per_m_s", h.gain_n_per_m_s)?;
+                if g < 0.0 {
+                    return Err(err(
+                        &src,
+                        "speed_hold.gain_n_per_m_s",
+                        format!(
+                            "must not be negative, got {g}: the hold adds gain x (target - airspeed) \
+                             to the thrust, so a negative gain pushes harder the faster the ship \
+                             flies and the speed runs away"
+                        ),
+                    ));
+                }
+                g
+            },
             target_m_s: finite(&src, "speed_hold.target_m_s", h.target_m_s.unwrap_or(speed))?,
         }),
         None => None,
