@@ -269,7 +269,8 @@ impl Model {
         // Scaled to its largest entry, so that huge (finite) components cannot overflow the
         // eigenvalue computation into NaN and slip through.
         let scale = inertia_cg.amax();
-        if !((inertia_cg / scale).symmetric_eigenvalues().min() > 0.0) {
+        let eig_min = (inertia_cg / scale).symmetric_eigenvalues().min();
+        if eig_min.is_nan() || eig_min <= 0.0 {
             return Err(spec_err(
                 "mass.inertia_kg_m2",
                 "the inertia tensor about the CG is not positive definite",
