@@ -949,19 +949,36 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
     }
 
     let pos: Vec<&SpeedModes> = r.iter().filter(|s| s.speed_m_s > 0.0).collect();
+    // Modes are named per speed from their eigenvector (family) and eigenvalue (kind), so a
+    // subsidence that turns oscillatory or unstable changes its name: look at its family.
     let real_negative = |block: Block, name: &str| -> Vec<String> {
+        let family = block
+            .families()
+            .into_iter()
+            .find(|f| name.starts_with(&format!("{f} ")))
+            .unwrap_or(name);
         pos.iter()
             .filter_map(|s| {
-                let md = s
+                let fm: Vec<&Mode> = s
                     .modes
                     .iter()
-                    .find(|m| m.block == block && m.name == name)?;
-                (!(is_real(md) && md.eigenvalue.re < 0.0)).then(|| {
-                    format!(
-                        "{} m/s: {:.4}{:+.4}j",
-                        s.speed_m_s, md.eigenvalue.re, md.eigenvalue.im
-                    )
-                })
+                    .filter(|m| m.block == block && m.family == family)
+                    .collect();
+                match fm.as_slice() {
+                    [md] if is_real(md) && md.eigenvalue.re < 0.0 => None,
+                    [] => Some(format!("{} m/s: no {family} mode", s.speed_m_s)),
+                    _ => Some(format!(
+                        "{} m/s: {}",
+                        s.speed_m_s,
+                        fm.iter()
+                            .map(|md| format!(
+                                "{} {:.4}{:+.4}j",
+                                md.name, md.eigenvalue.re, md.eigenvalue.im
+                            ))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )),
+                }
             })
             .collect()
     };
@@ -1252,10 +1269,12 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
             .filter(|(v, _)| *v > 0.0)
             .map(|(v, m)| (*v, m.damping_ratio))
             .collect();
-        let real_at: Vec<String> = ser
+        // A real root is never named an oscillation: the speeds without one are overdamped
+        // (or the pair merged elsewhere).
+        let real_at: Vec<String> = r
             .iter()
-            .filter(|(_, m)| is_real(m))
-            .map(|(v, _)| format!("{v}"))
+            .filter(|s| at_speed(&ser, s.speed_m_s).is_none())
+            .map(|s| format!("{}", s.speed_m_s))
             .collect();
         let viol = first_violation(&pts, true);
         let ok = real_at.is_empty() && viol.is_none() && !pts.is_empty();
@@ -1270,7 +1289,7 @@ fn mode_checks(r: &[SpeedModes], out: &mut Vec<Check>) {
             .outcome(
                 "oscillatory; zeta non-decreasing with speed",
                 if !real_at.is_empty() {
-                    format!("overdamped (real) at {} m/s", real_at.join(", "))
+                    format!("no roll oscillation (overdamped) at {} m/s", real_at.join(", "))
                 } else if let Some((a, x, b, y)) = viol {
                     format!("zeta falls from {} at {a} m/s to {} at {b} m/s", sig(x), sig(y))
                 } else {
