@@ -164,6 +164,8 @@ fn mode_json(md: &Mode) -> Value {
     let states = md.block.states();
     json!({
         "name": md.name,
+        "family": md.family,
+        "stability": md.stability.name(),
         "block": md.block.name(),
         "eigenvalue": c2(md.eigenvalue),
         "natural_frequency_rad_s": md.natural_frequency_rad_s,
@@ -219,7 +221,7 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
     });
     emit(as_json, &v, || {
         let mut s = format!(
-            "Modes of {} (eigenvalue, natural frequency, damping ratio)\n",
+            "Modes of {} (eigenvalue, natural frequency, damping ratio, stability)\n",
             m.spec.name
         );
         for sp in &r {
@@ -237,13 +239,14 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
             );
             for md in &sp.modes {
                 s += &format!(
-                    "  {:12} {:30} {:>11.5} {:>+11.5}j  wn {:8.5} rad/s  zeta {:7.4}\n",
+                    "  {:12} {:30} {:>11.5} {:>+11.5}j  wn {:8.5} rad/s  zeta {:7.4}  {}\n",
                     md.block.name(),
                     md.name,
                     md.eigenvalue.re,
                     md.eigenvalue.im,
                     md.natural_frequency_rad_s,
-                    md.damping_ratio
+                    md.damping_ratio,
+                    md.stability.name()
                 );
             }
         }
@@ -253,14 +256,118 @@ pub fn modes_cmd(m: &Model, speeds: &[f64], out: &Path, as_json: bool) -> Result
     Ok(())
 }
 
-/// Figs. 19 and 21 (real eigenvalues vs speed; frequency and damping of the oscillations) and
-/// Fig. 20 (Argand diagrams of the eigenvectors at the highest speed).
-fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, InputError> {
-    ensure_dir(dir)?;
-    let mut files = Vec::new();
-    for (block, names, fig) in [
-        (modes::Block::Longitudinal, modes::LONG_NAMES, "19"),
-        (modes::Block::Lateral, modes::LAT_NAMES, "21"),
+/// `modes.csv`: one row per speed and mode. Eigenvector magnitudes are of the nondimensional
+/// eigenvector scaled so `reference_state` is 1 (as in the JSON); the other block's columns are
+/// empty. An infinite time constant (a neutral mode) is an empty field.
+fn modes_csv(r: &[SpeedModes]) -> String {
+    // Shortest round-trip text, in exponent form for very small or large magnitudes.
+    let num = |x: f64| {
+        if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    };
+    let all_states: Vec<&str> = modes::Block::Longitudinal
+        .states()
+        .into_iter()
+        .chain(modes::Block::Lateral.states())
+        .collect();
+    let mut s = String::from(
+        "speed_m_s,block,name,family,stability,re,im,natural_frequency_rad_s,damping_ratio,time_constant_s,reference_state",
+    );
+    for st in &all_states {
+        let _ = write!(s, ",abs_{st}");
+    }
+    s.push('\n');
+    for sp in r {
+        for md in &sp.modes {
+            let tc = if md.time_constant_s.is_finite() {
+                num(md.time_constant_s)
+            } else {
+                String::new()
+            };
+            let _ = write!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{},{}",
+                sp.speed_m_s,
+                md.block.name(),
+                md.name,
+                md.family,
+                md.stability.name(),
+                num(md.eigenvalue.re),
+                num(md.eigenvalue.im),
+                num(md.natural_frequency_rad_s),
+                num(md.damping_ratio),
+                tc,
+                md.reference_state
+            );
+            let states = md.block.states();
+            for st in &all_states {
+                match states.iter().position(|x| x == st) {
+                    Some(i) => {
+                        let _ = write!(s, ",{}", num(md.eigenvector[i].norm()));
+                    }
+                    None => s.push(','),
+                }
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// Whether a series has something to show: a finite point that is not zero.
+fn shows(se: &Series) -> bool {
+    se.x.iter()
+        .zip(&se.y)
+        .any(|(x, y)| x.is_finite() && y.is_finite() && *y != 0.0)
+}
+
+/// Panels without empty or all-zero series, and without panels left empty.
+fn keep_shown(panels: Vec<Panel>) -> Vec<Panel> {
+    panels
+        .into_iter()
+        .map(|p| Panel {
+            series: p.series.into_iter().filter(shows).collect(),
+            ..p
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect()
+}
+
+/// The mode names of a block that occur in the sweep, in family order then first appearance.
+fn names_in(r: &[SpeedModes], block: modes::Block, oscillation: bool) -> Vec<&'static str> {
+    let mut names: Vec<(usize, &'static str)> = Vec::new();
+    for s in r {
+        for md in s.modes.iter().filter(|m| m.block == block) {
+            let osc = md.eigenvalue.im != 0.0;
+            let f = block
+                .families()
+                .iter()
+                .position(|f| *f == md.family)
+                .unwrap_or(3);
+            if osc == oscillation && !names.iter().any(|n| n.1 == md.name) {
+                names.push((f, md.name));
+            }
+        }
+    }
+    names.sort_by_key(|n| n.0);
+    names.into_iter().map(|n| n.1).collect()
+}
+
+/// The figures of `modes`: Figs. 19 and 21 (real eigenvalues vs speed; frequency and damping of
+/// the oscillations), the root locus of both blocks, and Fig. 20 (Argand diagrams of the
+/// eigenvectors at the highest speed). Every eigenvalue is a marker.
+fn mode_figures(m: &Model, r: &[SpeedModes]) -> Vec<(&'static str, Figure)> {
+    let mut figs = Vec::new();
+    let range = match (r.first(), r.last()) {
+        (Some(a), Some(b)) => format!("{}..{} m/s", a.speed_m_s, b.speed_m_s),
+        _ => String::new(),
+    };
+    for (block, fig, stem) in [
+        (modes::Block::Longitudinal, "19", "modes_longitudinal"),
+        (modes::Block::Lateral, "21", "modes_lateral"),
     ] {
         let pick = |name: &str, f: &dyn Fn(&Mode) -> f64| -> Series {
             let mut x = Vec::new();
@@ -282,67 +389,162 @@ fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, I
                 markers: true,
             }
         };
-        let panels = vec![
+        let real = names_in(r, block, false);
+        let osc = names_in(r, block, true);
+        let panels = keep_shown(vec![
             Panel {
                 ylabel: "real eigenvalue (1/s)".into(),
-                series: vec![
-                    pick(names[0], &|m| m.eigenvalue.re),
-                    pick(names[1], &|m| m.eigenvalue.re),
-                ],
+                series: real.iter().map(|n| pick(n, &|m| m.eigenvalue.re)).collect(),
                 log_x: false,
             },
             Panel {
                 ylabel: "natural frequency (rad/s)".into(),
-                series: vec![pick(names[2], &|m| m.natural_frequency_rad_s)],
+                series: osc
+                    .iter()
+                    .map(|n| pick(n, &|m| m.natural_frequency_rad_s))
+                    .collect(),
                 log_x: false,
             },
             Panel {
-                ylabel: "damping ratio".into(),
-                series: vec![pick(names[2], &|m| m.damping_ratio)],
+                ylabel: "damping ratio (-)".into(),
+                series: osc.iter().map(|n| pick(n, &|m| m.damping_ratio)).collect(),
                 log_x: false,
             },
-        ];
-        let f = Figure {
-            title: format!(
-                "{} {} modes vs speed (form of Li & Nahon Fig. {fig})",
-                m.spec.name,
-                block.name()
-            ),
-            xlabel: "speed (m/s)".into(),
-            panels,
-        };
-        files.extend(write_figure(dir, &format!("modes_{}", block.name()), &f)?);
+        ]);
+        figs.push((
+            stem,
+            Figure {
+                title: format!(
+                    "{} {} modes vs speed, {range} (form of Li & Nahon Fig. {fig})",
+                    m.spec.name,
+                    block.name()
+                ),
+                xlabel: "speed (m/s)".into(),
+                panels,
+            },
+        ));
     }
+    // Root locus: every eigenvalue of the sweep (both members of a pair), one colour per family.
+    let locus = [modes::Block::Longitudinal, modes::Block::Lateral]
+        .into_iter()
+        .map(|block| Panel {
+            ylabel: format!("{} Im(lambda) (rad/s)", block.name()),
+            series: block
+                .families()
+                .iter()
+                .map(|fam| {
+                    let mut x = Vec::new();
+                    let mut y = Vec::new();
+                    for md in r
+                        .iter()
+                        .flat_map(|s| &s.modes)
+                        .filter(|md| md.block == block && md.family == *fam)
+                    {
+                        x.push(md.eigenvalue.re);
+                        y.push(md.eigenvalue.im);
+                        if md.eigenvalue.im != 0.0 {
+                            x.push(md.eigenvalue.re);
+                            y.push(-md.eigenvalue.im);
+                        }
+                    }
+                    Series {
+                        label: fam.to_string(),
+                        x,
+                        y,
+                        markers: true,
+                    }
+                })
+                .filter(|se| !se.x.is_empty())
+                .collect(),
+            log_x: false,
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect();
+    figs.push((
+        "root_locus",
+        Figure {
+            title: format!(
+                "{} root locus, {range} (one marker per speed and eigenvalue, coloured by mode family)",
+                m.spec.name
+            ),
+            xlabel: "Re(lambda) (1/s)".into(),
+            panels: locus,
+        },
+    ));
     if let Some(top) = r.last() {
+        let circle = Series {
+            label: "|largest| = 1".into(),
+            x: (0..=72)
+                .map(|k| (k as f64 * 5.0).to_radians().cos())
+                .collect(),
+            y: (0..=72)
+                .map(|k| (k as f64 * 5.0).to_radians().sin())
+                .collect(),
+            markers: false,
+        };
         let mut panels = Vec::new();
         for md in &top.modes {
-            let states = md.block.states();
-            let series = states
+            // Each component (a marker in the complex plane) over the largest one, so that one is
+            // 1 + 0j and the unit circle bounds the axes: no component dwarfs the others' scale.
+            let big = md
+                .eigenvector
+                .iter()
+                .copied()
+                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                .unwrap_or(nalgebra::Complex::new(1.0, 0.0));
+            let mut series: Vec<Series> = md
+                .block
+                .states()
                 .iter()
                 .zip(md.eigenvector.iter())
+                .map(|(s, c)| (s, c / big))
+                .filter(|(_, c)| c.norm() >= 1e-3)
                 .map(|(s, c)| Series {
-                    label: s.to_string(),
-                    x: vec![0.0, c.re],
-                    y: vec![0.0, c.im],
-                    markers: false,
+                    label: format!("{s} (|{s}| {:.3})", c.norm()),
+                    x: vec![c.re],
+                    y: vec![c.im],
+                    markers: true,
                 })
                 .collect();
+            series.push(Series {
+                label: circle.label.clone(),
+                x: circle.x.clone(),
+                y: circle.y.clone(),
+                markers: false,
+            });
             panels.push(Panel {
-                ylabel: format!("{} (Im)", md.name),
+                ylabel: format!("{} Im (-)", md.name),
                 series,
                 log_x: false,
             });
         }
-        let f = Figure {
-            title: format!(
-                "Eigenvectors at {} m/s, nondimensional (form of Li & Nahon Fig. 20)",
-                top.speed_m_s
-            ),
-            xlabel: "real part".into(),
-            panels,
-        };
-        files.extend(write_figure(dir, "eigenvectors", &f)?);
+        figs.push((
+            "eigenvectors",
+            Figure {
+                title: format!(
+                    "Eigenvectors at {} m/s over their largest component (< 0.1 % left out), form of Fig. 20",
+                    top.speed_m_s
+                ),
+                xlabel: "Re (-), nondimensional component over the mode's largest".into(),
+                panels,
+            },
+        ));
     }
+    figs
+}
+
+/// Everything `modes` writes into `dir`: its figures (SVG and PNG) and `modes.csv`. The one place
+/// this command touches the file system.
+fn mode_plots(dir: &Path, m: &Model, r: &[SpeedModes]) -> Result<Vec<PathBuf>, InputError> {
+    ensure_dir(dir)?;
+    let mut files = Vec::new();
+    for (stem, fig) in mode_figures(m, r) {
+        files.extend(write_figure(dir, stem, &fig)?);
+    }
+    files.push(write_atomic(
+        &dir.join("modes.csv"),
+        modes_csv(r).as_bytes(),
+    )?);
     Ok(files)
 }
 
