@@ -432,7 +432,7 @@ fn families_of(block: Block, rs: &[Root]) -> Vec<usize> {
         .max_by(|a, b| pend_sum(a[0]).total_cmp(&pend_sum(b[0])));
     let pair_is_pendulum = pend_pair
         .is_some_and(|p| own(p[0], pend) >= own(p[0], s0).max(own(p[0], s1)) || reals.len() < 2);
-    let mut free = vec![true, true];
+    let mut free = [true, true];
     for p in &pairs {
         if pair_is_pendulum && Some(*p) == pend_pair {
             continue;
@@ -501,13 +501,11 @@ pub fn block_modes(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<Mode> 
         .collect()
 }
 
+/// A unit nondimensional eigenspace basis.
+type Space = Vec<DVector<Complex<f64>>>;
+
 /// As [`block_modes`], with each mode's eigenspace (unit nondimensional basis).
-fn named(
-    a: &Mat4,
-    block: Block,
-    u_ref: f64,
-    l_ref: f64,
-) -> Vec<(Mode, Vec<DVector<Complex<f64>>>)> {
+fn named(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<(Mode, Space)> {
     let rs = roots(a, block, u_ref, l_ref);
     let fam = families_of(block, &rs);
     let scale = rs
@@ -519,7 +517,7 @@ fn named(
         Block::Longitudinal => LONG_ALL,
         Block::Lateral => LAT_ALL,
     };
-    let mut out: Vec<(usize, Mode, Vec<DVector<Complex<f64>>>)> = rs
+    let mut out: Vec<(usize, Mode, Space)> = rs
         .iter()
         .zip(&fam)
         .filter(|(r, _)| !(is_complex(r.lambda, scale) && r.lambda.im < 0.0))
@@ -635,7 +633,7 @@ pub fn sweep(m: &Model, speeds: &[f64]) -> Result<Vec<SpeedModes>, SweepError> {
 fn analyse(m: &Model, trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>) -> Vec<SpeedModes> {
     let l_ref = m.reference_length_m();
     let mut out: Vec<SpeedModes> = Vec::with_capacity(trims.len());
-    let mut prev: Vec<(Mode, Vec<DVector<Complex<f64>>>)> = Vec::new();
+    let mut prev: Vec<(Mode, Space)> = Vec::new();
     for (v, tr, extra) in trims {
         let lm = linear::linearize(m, &tr, linear::RELATIVE_STEP);
         let u_ref = v.max(1.0);
