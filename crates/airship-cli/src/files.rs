@@ -94,8 +94,13 @@ impl OutputSet {
             .unwrap_or_else(|| "out".into());
         let staging = base.join(format!(".{name}.airship-partial-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&staging);
-        std::fs::create_dir_all(&staging)
-            .map_err(|e| io(&staging, "cannot create a staging folder for the output", e))?;
+        std::fs::create_dir_all(&staging).map_err(|e| {
+            Failure::Io(format!(
+                "--out {}: cannot write there (its staging folder {}: {e})",
+                target.display(),
+                staging.display()
+            ))
+        })?;
         STAGING
             .lock()
             .unwrap_or_else(|p| p.into_inner())

@@ -271,8 +271,18 @@ fn ranged_arg(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, I
     if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
+        let show = |x: f64| {
+            if x == 0.0 || (1e-4..1e9).contains(&x.abs()) {
+                format!("{x}")
+            } else {
+                format!("{x:e}")
+            }
+        };
         Err(InputError(format!(
-            "--{name}: {v:.6e} {unit} is outside {lo}..{hi} {unit}"
+            "--{name}: {} {unit} is outside {}..{} {unit}",
+            show(v),
+            show(lo),
+            show(hi)
         )))
     }
 }

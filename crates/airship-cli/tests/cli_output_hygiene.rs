@@ -527,3 +527,34 @@ fn item11_the_divergence_message_names_no_file_that_was_never_written() {
     );
     assert!(!e.contains("time_history.csv"), "{e}");
 }
+
+#[test]
+fn plots_leave_out_all_zero_traces_and_mark_discrete_points() {
+    let d = tempfile::tempdir().unwrap();
+    // The elevator doublet is longitudinal: yaw rate, roll, sideslip and rudder stay zero (to
+    // rounding) and must not crowd the legends.
+    let (c, _, e) = airship_in(d.path(), &["simulate", "--duration", "20", "--out", "o"]);
+    assert_eq!(c, 0, "{e}");
+    let svg = std::fs::read_to_string(d.path().join("o/response.svg")).unwrap();
+    assert!(
+        svg.contains("pitch rate q") && svg.contains("elevator"),
+        "kept"
+    );
+    for gone in ["yaw rate r", "roll phi", "beta", "rudder"] {
+        assert!(!svg.contains(gone), "{gone} is all zero and left out");
+    }
+    // A turn sweep is a set of discrete trims: markers, and the title in the user's unit.
+    let (c, _, e) = airship_in(
+        d.path(),
+        &[
+            "turn", "--speed", "25kt", "--rudder", "0:10:5", "--out", "t",
+        ],
+    );
+    assert_eq!(c, 0, "{e}");
+    let svg = std::fs::read_to_string(d.path().join("t/turn_sweep.svg")).unwrap();
+    assert!(svg.contains("<circle"), "markers");
+    assert!(
+        svg.contains("25 kt (12.86 m/s)"),
+        "title in the user's unit"
+    );
+}

@@ -16,6 +16,30 @@ pub fn air_velocity(speed_m_s: f64, alpha_rad: f64, beta_rad: f64) -> Vector3<f6
     )
 }
 
+/// Air data of a state: airspeed (m/s), angle of attack atan2(w, u) and sideslip asin(v / V)
+/// (rad) of the air-relative body velocity (the state's velocity less the wind). The inverse of
+/// [`air_velocity`]; zero angles at zero airspeed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirData {
+    pub airspeed_m_s: f64,
+    pub alpha_rad: f64,
+    pub beta_rad: f64,
+}
+
+pub fn air_data(m: &Model, s: &State) -> AirData {
+    let air = s.velocity_m_s - m.wind_body(s);
+    let v = air.norm();
+    AirData {
+        airspeed_m_s: v,
+        alpha_rad: air.z.atan2(air.x),
+        beta_rad: if v > 0.0 {
+            (air.y / v).clamp(-1.0, 1.0).asin()
+        } else {
+            0.0
+        },
+    }
+}
+
 /// Which aerodynamic terms a coefficient includes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Configuration {

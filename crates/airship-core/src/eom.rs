@@ -463,6 +463,9 @@ impl Model {
 /// inputs are mostly piecewise constant. The caller owns it; [`Model::evaluate_cached`] updates it.
 #[derive(Debug, Clone)]
 pub struct ControlCache {
+    /// The model the cached parts belong to: a cache met with another model starts afresh (it
+    /// used to reuse that model's coefficients, or index past them).
+    model_id: u64,
     surfaces: Option<SurfaceCommands>,
     flaps: Vec<FlapCoefficients>,
     thrust_key: Option<(f64, f64)>,
@@ -472,6 +475,7 @@ pub struct ControlCache {
 impl ControlCache {
     pub fn new(m: &Model) -> ControlCache {
         ControlCache {
+            model_id: m.id,
             surfaces: None,
             flaps: Vec::with_capacity(m.fins.len()),
             thrust_key: None,
@@ -482,6 +486,9 @@ impl ControlCache {
     /// Recompute whatever `u` changed (NaN inputs always recompute, so they propagate).
     #[inline]
     pub fn update(&mut self, m: &Model, u: &Inputs) {
+        if self.model_id != m.id {
+            *self = ControlCache::new(m);
+        }
         let cmd = u.surfaces();
         if self.surfaces != Some(cmd) {
             self.flaps.clear();

@@ -72,7 +72,13 @@ pub struct Model {
     /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
     pub fin_batches: Vec<Option<FinBatch>>,
     pub thrusters: Vec<Thruster>,
+    /// This model's identity (unique per `Model::new`), so a [`crate::ControlCache`] filled
+    /// for another model is never reused for this one.
+    pub(crate) id: u64,
 }
+
+/// Source of [`Model`] identities.
+static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// A 6x6 matrix in u v w p q r order, applied as two 3x3 blocks when it does not couple the
 /// longitudinal (u, w, q) and lateral (v, p, r) motions, as for any vehicle symmetric about its
@@ -460,6 +466,7 @@ impl Model {
             ));
         }
         Ok(Model {
+            id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             spec: spec.clone(),
             lamb,
             rho,

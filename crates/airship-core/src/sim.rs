@@ -405,7 +405,7 @@ impl Integrator {
 }
 
 /// Simulation outcome.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SimStats {
     pub steps: usize,
     pub rejected: usize,
@@ -429,6 +429,18 @@ impl std::fmt::Display for SimError {
 }
 
 impl std::error::Error for SimError {}
+
+/// A state that has become NaN or infinite ends the run with an error at that time.
+fn finite_state(t: f64, x: &StateVector) -> Result<(), SimError> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(SimError {
+            time_s: t,
+            message: "the state became non-finite (NaN or infinite)".into(),
+        })
+    }
+}
 
 /// One RK4 step of the state vector from t to t_next (the quaternion is renormalised after the
 /// step).
@@ -504,6 +516,9 @@ pub fn simulate_sampled(
                 return obs(t, x, ev);
             }
             if t + eps >= output_time(j, interval_s) || t >= duration_s - eps {
+                // The next output time after t, found directly (a loop would walk a tiny
+                // interval one output at a time).
+                j = ((t + eps) / interval_s).floor() as u64 + 1;
                 while output_time(j, interval_s) <= t + eps {
                     j += 1;
                 }
@@ -556,26 +571,13 @@ fn run(
     mut observe: impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
 ) -> Result<SimStats, SimError> {
     let mut x = to_vector(initial);
-    let mut stats = SimStats {
-        steps: 0,
-        rejected: 0,
-        derivative_evaluations: 0,
-    };
+    let mut stats = SimStats::default();
     integrator.check(duration_s)?;
     let mut ev = Evaluator::new(m, plan);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
-    let check = |t: f64, x: &StateVector| -> Result<(), SimError> {
-        if x.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(SimError {
-                time_s: t,
-                message: "the state became non-finite (NaN or infinite)".into(),
-            })
-        }
-    };
+    let check = finite_state;
     match integrator {
         Integrator::Rk4 { step_s } => {
             // A step that does not divide the duration shortens the last step, so the run ends
@@ -641,25 +643,12 @@ fn run_dense(
         unreachable!("run_dense is for the adaptive integrator")
     };
     let mut x = to_vector(initial);
-    let mut stats = SimStats {
-        steps: 0,
-        rejected: 0,
-        derivative_evaluations: 0,
-    };
+    let mut stats = SimStats::default();
     let mut ev = Evaluator::new(m, plan);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
-    let check = |t: f64, x: &StateVector| -> Result<(), SimError> {
-        if x.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(SimError {
-                time_s: t,
-                message: "the state became non-finite (NaN or infinite)".into(),
-            })
-        }
-    };
+    let check = finite_state;
     let mut j = 1u64;
     let eps = 1e-9 * interval_s;
     let mut dense = |t0: f64, t1: f64, d: &Dense, x1: &StateVector, ev: &mut Evaluator| -> bool {

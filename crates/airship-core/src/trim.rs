@@ -80,6 +80,36 @@ pub struct TrimRequest {
     pub turn_rate_rad_s: f64,
     pub inputs: Inputs,
     pub free: Vec<TrimVar>,
+    /// Solver settings (defaults: [`TrimParams::default`]).
+    pub params: TrimParams,
+}
+
+/// The trim solver's settings, in one place. Residuals are scaled: forces by m g, moments by
+/// m g L, the flight-path equation by the speed (see [`EQUATIONS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimParams {
+    /// The iterations stop when every scaled residual is below this (default 1e-10: a few
+    /// hundred times the rounding of the residual evaluation, so a converged solve stops).
+    pub target_residual: f64,
+    /// A solve is accepted when its largest scaled residual is below this (default 1e-8: a
+    /// force error of 1e-8 m g, e.g. 0.6 mN on the Skyship-500; solves that stall between the
+    /// two are accepted, anything above is a [`TrimError`]).
+    pub accept_residual: f64,
+    /// Levenberg-Marquardt iterations per start (default 200).
+    pub max_iterations: usize,
+    /// Step of the central-difference Jacobian in scaled unknowns (default 1e-7).
+    pub jacobian_step: f64,
+}
+
+impl Default for TrimParams {
+    fn default() -> Self {
+        TrimParams {
+            target_residual: 1e-10,
+            accept_residual: 1e-8,
+            max_iterations: 200,
+            jacobian_step: 1e-7,
+        }
+    }
 }
 
 /// Below this airspeed (m/s) a trim is a hover trim: incidence and control surfaces have no
@@ -188,6 +218,7 @@ impl TrimRequest {
             turn_rate_rad_s: 0.0,
             inputs: Inputs::default(),
             free: forward_flight_unknowns(m),
+            params: TrimParams::default(),
         };
         if speed_m_s < HOVER_SPEED_M_S && has_thrust(m) {
             let heaviness_n = (m.mass_kg - m.displaced_air_kg()) * m.g;
@@ -336,7 +367,7 @@ impl std::fmt::Display for TrimError {
 
 impl std::error::Error for TrimError {}
 
-/// Tolerance on the largest scaled residual.
+/// The default [`TrimParams::target_residual`].
 pub const TRIM_TOLERANCE: f64 = 1e-10;
 
 struct Problem<'a> {
@@ -511,9 +542,9 @@ pub fn trim_from(
     let mut r = p.residual(&z);
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    let h = 1e-7;
-    while iterations < 200 {
-        if r.iter().all(|v| v.abs() < TRIM_TOLERANCE) {
+    let h = req.params.jacobian_step;
+    while iterations < req.params.max_iterations {
+        if r.iter().all(|v| v.abs() < req.params.target_residual) {
             break;
         }
         iterations += 1;
@@ -597,7 +628,7 @@ pub fn trim_from(
             acc
         }
     });
-    if value > 1e-8 {
+    if !(value <= req.params.accept_residual) {
         return Err(TrimError {
             equation: EQUATIONS[worst],
             residual: value,
@@ -624,6 +655,7 @@ pub fn steady_turn_request(m: &Model, speed_m_s: f64, rudder_rad: f64) -> TrimRe
             ..Inputs::default()
         },
         free,
+        params: TrimParams::default(),
     }
 }
 

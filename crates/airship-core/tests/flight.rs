@@ -372,6 +372,7 @@ fn speed_hold_returns_to_the_target_speed() {
             trim::TrimVar::Thrust,
             trim::TrimVar::TurnRate,
         ],
+        params: Default::default(),
     };
     let helix = trim::trim(&m, &req).unwrap();
     let thrust_cmd = tr.inputs.thrust_n + 3000.0 * (12.86 - v);

@@ -476,14 +476,8 @@ pub fn csv_row(
 ) -> (f64, f64, f64, Saturation) {
     line.clear();
     let (a, sat) = limits::applied(m, u);
-    let air = s.velocity_m_s - m.wind_body(s);
-    let v = air.norm();
-    let alpha = air.z.atan2(air.x);
-    let beta = if v > 0.0 {
-        (air.y / v).clamp(-1.0, 1.0).asin()
-    } else {
-        0.0
-    };
+    let ad = airship_core::aero::air_data(m, s);
+    let (v, alpha, beta) = (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad);
     let (phi, theta, psi) = s.euler();
     let w = s.omega_rad_s;
     let vals = [
@@ -763,6 +757,12 @@ pub fn simulate_cmd(
         )));
     }
     let rows_est = (sc.duration_s / sc.output_interval_s).floor() + 2.0;
+    if rows_est > opts.max_steps {
+        return Err(Failure::Input(format!(
+            "scenario {}: output_interval_s {} s over {} s is {rows_est:.3e} rows, more than --max-steps {:.3e}: lengthen output_interval_s",
+            sc.spec.name, sc.output_interval_s, sc.duration_s, opts.max_steps
+        )));
+    }
     if out.is_some() {
         let bytes = rows_est * row_bytes_bound(&m);
         if bytes > opts.max_output_bytes {
@@ -975,11 +975,13 @@ pub fn record_csv<W: Write>(
 fn response_figure(sc: &Scenario, m: &Model, rows: &[[f64; 11]]) -> Figure {
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let col = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<f64>>();
-    // A trace that is zero throughout (e.g. the yaw rate of a longitudinal run) says nothing and
-    // would only crowd the legend: it is left out, and a panel with no trace is dropped.
+    // A trace that is zero throughout (e.g. the yaw rate of a longitudinal run, which is
+    // rounding noise of order 1e-15) says nothing and would only crowd the legend: it is left
+    // out, and a panel with no trace is dropped. "Zero" is below 1e-9 in the plotted unit (deg,
+    // deg/s, m/s, N), far below anything a plot resolves.
     let series = |label: &str, k: usize| {
         let y = col(k);
-        y.iter().any(|v| *v != 0.0).then(|| Series {
+        y.iter().any(|v| v.abs() >= 1e-9).then(|| Series {
             label: label.into(),
             x: t.clone(),
             y,

@@ -365,6 +365,9 @@ fn thin_plate_checks(ell: &VehicleSpec, template: Option<&FinSpec>, out: &mut Ve
         s.hull.max_diameter_m = 0.02;
         s.hull.profile = airship_core::hull::ProfileSpec::Ellipsoid;
         s.aerodynamics.fin_added_mass_efficiency = None;
+        // The CG at the CV: the vehicle check refuses a CG outside the 1 cm hull, and the added
+        // mass does not depend on it.
+        s.mass.cg_m = [0.0; 3];
         let Some(template) = template else {
             out.push(c.error("-", "no fin to start from (the Skyship-500 has none)"));
             continue;

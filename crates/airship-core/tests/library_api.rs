@@ -1,0 +1,73 @@
+//! The core as a library (issue "The core as a library others build on"): what another program
+//! relies on, each guarded by a test named after the bug or the promise.
+mod common;
+use airship_core::aero;
+use airship_core::trim::{self, TrimParams, TrimRequest};
+use airship_core::{ControlCache, Inputs, State};
+
+fn moving(u: f64) -> State {
+    State {
+        velocity_m_s: nalgebra::Vector3::new(u, 0.4, 0.9),
+        omega_rad_s: nalgebra::Vector3::new(0.01, 0.02, -0.01),
+        ..State::rest()
+    }
+}
+
+#[test]
+fn a_control_cache_met_with_another_model_is_not_reused() {
+    // It used to keep the first model's flap coefficients (same flap count: silently wrong) or
+    // index past them (more flaps: a panic).
+    let (sky, lotte, plus) = (
+        common::skyship(),
+        common::lotte(),
+        common::plus_tail_skyship(),
+    );
+    let u = Inputs {
+        elevator_rad: 0.2,
+        rudder_rad: -0.1,
+        thrust_n: 900.0,
+        ..Default::default()
+    };
+    let s = moving(12.0);
+    let mut cache = ControlCache::new(&lotte);
+    // Lotte has no flaps; the Skyship-500 has four (more flaps than the cache holds).
+    for m in [&lotte, &sky, &plus, &sky] {
+        let d = m.derivative_cached(&s, &u, &mut cache);
+        assert_eq!(d, m.derivative(&s, &u), "{}", m.spec.name);
+    }
+}
+
+#[test]
+fn air_data_inverts_air_velocity() {
+    let m = common::skyship();
+    for (v, a, b) in [(12.0, 0.1, -0.05), (3.0, -0.4, 0.3), (25.0, 0.0, 0.0)] {
+        let s = State {
+            velocity_m_s: aero::air_velocity(v, a, b) + m.wind_ned,
+            ..State::rest()
+        };
+        let ad = aero::air_data(&m, &s);
+        assert!((ad.airspeed_m_s - v).abs() < 1e-12);
+        assert!((ad.alpha_rad - a).abs() < 1e-12);
+        assert!((ad.beta_rad - b).abs() < 1e-12);
+    }
+    let rest = aero::air_data(&m, &State::rest());
+    assert_eq!((rest.alpha_rad, rest.beta_rad), (0.0, 0.0));
+}
+
+#[test]
+fn trim_params_act_and_default_to_the_documented_values() {
+    let d = TrimParams::default();
+    assert_eq!(
+        (d.target_residual, d.accept_residual, d.max_iterations),
+        (1e-10, 1e-8, 200)
+    );
+    assert_eq!(d.target_residual, trim::TRIM_TOLERANCE);
+    let m = common::skyship();
+    let ok = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
+    assert!(ok.max_residual() < d.accept_residual);
+    // One iteration from the cold start cannot close the trim: the parameter must act.
+    let mut req = TrimRequest::level(&m, 12.86);
+    req.params.max_iterations = 1;
+    let r = trim::trim_from(&m, &req, None);
+    assert!(r.is_err(), "{r:?}");
+}
