@@ -157,15 +157,24 @@ pub struct Schedule {
 }
 
 impl Schedule {
+    /// Add the schedule's values at time t to `u`. A schedule without rows adds nothing; one row
+    /// holds its values for all t; with more rows a NaN time gives NaN values.
     pub fn add_to(&self, t: f64, u: &mut Inputs) {
         let ts = &self.time_s;
         let n = ts.len();
-        let (i, f) = if t <= ts[0] {
+        let Some(&t_last) = ts.last() else {
+            return;
+        };
+        // Row i and the fraction f of the way to row i + 1 (two rows or more).
+        let (i, f) = if n == 1 || t <= ts[0] {
             (0, 0.0)
-        } else if t >= ts[n - 1] {
+        } else if t >= t_last {
             (n - 2, 1.0)
+        } else if t.is_nan() {
+            (0, f64::NAN)
         } else {
-            let i = ts.partition_point(|&x| x <= t) - 1;
+            // ts[0] < t < ts[n - 1]: the clamp only guards against unsorted times.
+            let i = ts.partition_point(|&x| x <= t).clamp(1, n - 1) - 1;
             (i, (t - ts[i]) / (ts[i + 1] - ts[i]))
         };
         for (c, v) in &self.columns {
