@@ -209,72 +209,64 @@ impl FinBatch {
         out
     }
 
-    /// The same with SSE2 (always present on x86-64), two lanes per instruction.
+    /// The same with SSE2 (always present on x86-64), two lanes per instruction, through the
+    /// safe wrappers of `safe_arch`: the same packed instructions, operation for operation, with
+    /// no `unsafe` here.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     pub fn lanes_sse2(&self, air: &AirMotion) -> [[f64; 4]; 4] {
-        use std::arch::x86_64::*;
+        use safe_arch::*;
         let (v, w) = (&air.v_air, &air.omega);
         let mut out = [[0.0; 4]; 4];
-        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores are unaligned ones of
-        // two f64 within arrays of four.
-        unsafe {
-            let ld = |a: &[f64; 4], i: usize| _mm_loadu_pd(a.as_ptr().add(i));
-            let (vx, vy, vz) = (_mm_set1_pd(v.x), _mm_set1_pd(v.y), _mm_set1_pd(v.z));
-            let (wx, wy, wz) = (_mm_set1_pd(w.x), _mm_set1_pd(w.y), _mm_set1_pd(w.z));
-            let sign = _mm_set1_pd(-0.0);
-            let tiny = _mm_set1_pd(f64::MIN_POSITIVE);
-            let c = |x: f64| _mm_set1_pd(x);
-            for i in [0, 2] {
-                let u = _mm_add_pd(
-                    vx,
-                    _mm_sub_pd(
-                        _mm_mul_pd(wy, ld(&self.r_z, i)),
-                        _mm_mul_pd(wz, ld(&self.r_y, i)),
+        let c = set_splat_m128d;
+        let (vx, vy, vz) = (c(v.x), c(v.y), c(v.z));
+        let (wx, wy, wz) = (c(w.x), c(w.y), c(w.z));
+        let sign = c(-0.0);
+        let tiny = c(f64::MIN_POSITIVE);
+        for h in 0..2 {
+            let i = 2 * h;
+            let ld = |a: &[f64; 4]| m128d::from_array([a[i], a[i + 1]]);
+            let u = add_m128d(
+                vx,
+                sub_m128d(mul_m128d(wy, ld(&self.r_z)), mul_m128d(wz, ld(&self.r_y))),
+            );
+            let vn = add_m128d(
+                add_m128d(mul_m128d(ld(&self.n_y), vy), mul_m128d(ld(&self.n_z), vz)),
+                add_m128d(
+                    add_m128d(
+                        mul_m128d(ld(&self.arm_x), wx),
+                        mul_m128d(ld(&self.arm_y), wy),
                     ),
-                );
-                let vn = _mm_add_pd(
-                    _mm_add_pd(
-                        _mm_mul_pd(ld(&self.n_y, i), vy),
-                        _mm_mul_pd(ld(&self.n_z, i), vz),
-                    ),
-                    _mm_add_pd(
-                        _mm_add_pd(
-                            _mm_mul_pd(ld(&self.arm_x, i), wx),
-                            _mm_mul_pd(ld(&self.arm_y, i), wy),
-                        ),
-                        _mm_mul_pd(ld(&self.arm_z, i), wz),
-                    ),
-                );
-                let ua = _mm_max_pd(_mm_andnot_pd(sign, u), tiny);
-                let ts = ld(&self.tan_stall, i);
-                let t = _mm_min_pd(_mm_max_pd(_mm_div_pd(vn, ua), _mm_xor_pd(ts, sign)), ts);
-                // fastmath::atan_small, operation for operation.
-                let z = _mm_mul_pd(t, t);
-                let hp = |acc: __m128d, k: f64| _mm_add_pd(_mm_mul_pd(acc, z), c(k));
-                let p = hp(
+                    mul_m128d(ld(&self.arm_z), wz),
+                ),
+            );
+            let ua = max_m128d(bitandnot_m128d(sign, u), tiny);
+            let ts = ld(&self.tan_stall);
+            let t = min_m128d(max_m128d(div_m128d(vn, ua), bitxor_m128d(ts, sign)), ts);
+            // fastmath::atan_small, operation for operation.
+            let z = mul_m128d(t, t);
+            let hp = |acc: m128d, k: f64| add_m128d(mul_m128d(acc, z), c(k));
+            let p = hp(
+                hp(
+                    hp(hp(c(fastmath::P[0]), fastmath::P[1]), fastmath::P[2]),
+                    fastmath::P[3],
+                ),
+                fastmath::P[4],
+            );
+            let q = hp(
+                hp(
                     hp(
-                        hp(hp(c(fastmath::P[0]), fastmath::P[1]), fastmath::P[2]),
-                        fastmath::P[3],
+                        hp(add_m128d(z, c(fastmath::Q[0])), fastmath::Q[1]),
+                        fastmath::Q[2],
                     ),
-                    fastmath::P[4],
-                );
-                let q = hp(
-                    hp(
-                        hp(
-                            hp(_mm_add_pd(z, c(fastmath::Q[0])), fastmath::Q[1]),
-                            fastmath::Q[2],
-                        ),
-                        fastmath::Q[3],
-                    ),
-                    fastmath::Q[4],
-                );
-                let a = _mm_add_pd(_mm_mul_pd(t, _mm_div_pd(_mm_mul_pd(z, p), q)), t);
-                let speed = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(vn, vn)));
-                _mm_storeu_pd(out[0].as_mut_ptr().add(i), u);
-                _mm_storeu_pd(out[1].as_mut_ptr().add(i), vn);
-                _mm_storeu_pd(out[2].as_mut_ptr().add(i), a);
-                _mm_storeu_pd(out[3].as_mut_ptr().add(i), speed);
+                    fastmath::Q[3],
+                ),
+                fastmath::Q[4],
+            );
+            let a = add_m128d(mul_m128d(t, div_m128d(mul_m128d(z, p), q)), t);
+            let speed = sqrt_m128d(add_m128d(mul_m128d(u, u), mul_m128d(vn, vn)));
+            for (row, x) in out.iter_mut().zip([u, vn, a, speed]) {
+                [row[i], row[i + 1]] = x.to_array();
             }
         }
         out
