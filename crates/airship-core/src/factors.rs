@@ -162,28 +162,49 @@ pub fn flap_dcm_dcl(cf_over_c: f64) -> f64 {
 /// gives 1). Bilinear in (tau, AR); an empty cell (outside a digitised curve) takes the nearest
 /// digitised value of its row; tau and AR are clamped to the table.
 pub fn flap_k3d(tau: f64, aspect: f64) -> f64 {
-    let text = include_str!("../data/flap_k3d_grid.csv");
-    let header = text
-        .lines()
-        .find(|l| !l.starts_with('#'))
-        .expect("k3d header");
-    let ars: Vec<f64> = header
-        .split(',')
-        .skip(1)
-        .map(|h| h.trim().trim_start_matches("ar_").parse().expect("ar"))
-        .collect();
-    let mut taus = Vec::new();
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    for r in parse_csv(text) {
-        taus.push(r[0]);
-        let vals: Vec<f64> = r[1..].to_vec();
-        rows.push(fill_nearest(&vals));
-    }
-    taus.push(1.0);
-    rows.push(vec![1.0; ars.len()]);
-    let row_at = |i: usize| interp_clamped(&ars, &rows[i], aspect);
-    let col: Vec<f64> = (0..taus.len()).map(row_at).collect();
-    interp_clamped(&taus, &col, tau)
+    let g = k3d_grid();
+    let row_at = |i: usize| interp_clamped(&g.aspects, &g.rows[i], aspect);
+    let col: Vec<f64> = (0..g.taus.len()).map(row_at).collect();
+    interp_clamped(&g.taus, &col, tau)
+}
+
+/// The k_3D grid of data/flap_k3d_grid.csv: one row per tau (the last, tau = 1, all ones), one
+/// column per aspect ratio, empty cells filled from their row's nearest digitised value.
+struct K3dGrid {
+    aspects: Vec<f64>,
+    taus: Vec<f64>,
+    rows: Vec<Vec<f64>>,
+}
+
+/// The grid, parsed once, on first use.
+fn k3d_grid() -> &'static K3dGrid {
+    static GRID: std::sync::OnceLock<K3dGrid> = std::sync::OnceLock::new();
+    GRID.get_or_init(|| {
+        let text = include_str!("../data/flap_k3d_grid.csv");
+        let header = text
+            .lines()
+            .find(|l| !l.starts_with('#'))
+            .expect("k3d header");
+        let aspects: Vec<f64> = header
+            .split(',')
+            .skip(1)
+            .map(|h| h.trim().trim_start_matches("ar_").parse().expect("ar"))
+            .collect();
+        let mut taus = Vec::new();
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for r in parse_csv(text) {
+            taus.push(r[0]);
+            let vals: Vec<f64> = r[1..].to_vec();
+            rows.push(fill_nearest(&vals));
+        }
+        taus.push(1.0);
+        rows.push(vec![1.0; aspects.len()]);
+        K3dGrid {
+            aspects,
+            taus,
+            rows,
+        }
+    })
 }
 
 fn fill_nearest(vals: &[f64]) -> Vec<f64> {
@@ -217,6 +238,44 @@ pub enum EtaDSource {
     Raymer,
 }
 
+/// The Roskam eta_d table of data/plain_flap_eta_d.csv: its deflections (deg), its c_f/c rows and
+/// one column of values per deflection.
+struct RoskamEtaD {
+    deflections_deg: Vec<f64>,
+    cf_over_c: Vec<f64>,
+    columns: Vec<Vec<f64>>,
+}
+
+/// The table, parsed once, on first use.
+fn roskam_eta_d() -> &'static RoskamEtaD {
+    static TABLE: std::sync::OnceLock<RoskamEtaD> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let text = include_str!("../data/plain_flap_eta_d.csv");
+        let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
+        let deflections_deg: Vec<f64> = header
+            .split(',')
+            .skip(1)
+            .map(|h| {
+                h.trim()
+                    .trim_start_matches("delta_")
+                    .trim_end_matches("deg")
+                    .parse()
+                    .expect("deg")
+            })
+            .collect();
+        let rows = parse_csv(text);
+        let cf_over_c = rows.iter().map(|r| r[0]).collect();
+        let columns = (0..deflections_deg.len())
+            .map(|j| rows.iter().map(|r| r[j + 1]).collect())
+            .collect();
+        RoskamEtaD {
+            deflections_deg,
+            cf_over_c,
+            columns,
+        }
+    })
+}
+
 /// eta_d as a function of |deflection| for one flap, resampled every 0.5 deg from 0 to 90 deg so a
 /// step needs no search. Beyond the last published point (60 deg) the value is held.
 #[derive(Debug, Clone)]
@@ -230,28 +289,13 @@ impl EtaDCurve {
     pub fn new(source: EtaDSource, cf_over_c: f64) -> Self {
         let (deg, val): (Vec<f64>, Vec<f64>) = match source {
             EtaDSource::Roskam => {
-                let text = include_str!("../data/plain_flap_eta_d.csv");
-                let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
-                let degs: Vec<f64> = header
-                    .split(',')
-                    .skip(1)
-                    .map(|h| {
-                        h.trim()
-                            .trim_start_matches("delta_")
-                            .trim_end_matches("deg")
-                            .parse()
-                            .expect("deg")
-                    })
+                let t = roskam_eta_d();
+                let vals = t
+                    .columns
+                    .iter()
+                    .map(|col| interp_clamped(&t.cf_over_c, col, cf_over_c))
                     .collect();
-                let rows = parse_csv(text);
-                let cfs: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-                let vals = (0..degs.len())
-                    .map(|j| {
-                        let col: Vec<f64> = rows.iter().map(|r| r[j + 1]).collect();
-                        interp_clamped(&cfs, &col, cf_over_c)
-                    })
-                    .collect();
-                (degs, vals)
+                (t.deflections_deg.clone(), vals)
             }
             EtaDSource::Raymer => (
                 vec![0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 60.0],
