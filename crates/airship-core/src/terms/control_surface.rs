@@ -108,7 +108,9 @@ impl Flap {
         w
     }
 
-    /// The whole term at a deflection (rad).
+    /// The whole term at a deflection (rad). Not on the derivative path, which keeps the
+    /// coefficients between evaluations at the same inputs ([`FlapCoefficients`]): the one-call
+    /// form for tests/terms.rs and examples/term_costs.rs.
     pub fn eval(&self, rho: f64, f: &FinFlow, delta: f64) -> Wrench {
         self.force(rho, f, &self.coefficients(delta))
     }
