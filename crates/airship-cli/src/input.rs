@@ -31,12 +31,6 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-impl From<String> for InputError {
-    fn from(s: String) -> Self {
-        InputError(s)
-    }
-}
-
 /// A source text and the name to show in messages.
 pub struct Source {
     pub name: String,

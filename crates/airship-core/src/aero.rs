@@ -42,6 +42,7 @@ pub fn air_data(m: &Model, s: &State) -> AirData {
 
 /// Which aerodynamic terms a coefficient includes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Configuration {
     /// The hull alone: its own added mass M_AH in the Munk moment (Eq. 6) and its viscous
     /// crossflow (Eqs. 11-15). Independent of the fins by construction.

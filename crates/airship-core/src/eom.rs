@@ -116,8 +116,9 @@ pub struct Terms {
 }
 
 impl Terms {
-    /// (name, wrench) in the fixed evaluation order.
-    pub fn named(&self) -> [(&'static str, Wrench); 13] {
+    /// Every term by name, in the documented order (the names of the CSV columns and the keys of
+    /// `forces`). An iterator, so adding a term changes no signature.
+    pub fn named(&self) -> impl ExactSizeIterator<Item = (&'static str, Wrench)> + Clone {
         [
             ("gravity", self.gravity),
             ("buoyancy", self.buoyancy),
@@ -133,6 +134,7 @@ impl Terms {
             ("thrust", self.thrust),
             ("external", self.external),
         ]
+        .into_iter()
     }
 
     pub fn total(&self) -> Wrench {
@@ -154,6 +156,7 @@ impl Terms {
 
 /// The terms, as keys for a [`TermSink`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Term {
     Gravity,
     Buoyancy,

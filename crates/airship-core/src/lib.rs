@@ -8,21 +8,23 @@
 
 pub mod aero;
 pub mod eom;
+pub mod error;
 pub mod factors;
-pub mod fastmath;
+pub(crate) mod fastmath;
 pub mod fin;
 pub mod hull;
 pub mod limits;
 pub mod linear;
 pub mod model;
 pub mod modes;
-pub mod quad;
+pub(crate) mod quad;
 pub mod sim;
 pub mod terms;
 pub mod trim;
 pub mod vehicle;
 
 pub use eom::{ControlCache, Inputs, State, StateDot, Term, TermSink, Terms};
+pub use error::Error;
 pub use model::Model;
 pub use terms::Wrench;
 pub use vehicle::{SpecError, VehicleSpec};

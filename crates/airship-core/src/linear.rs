@@ -79,7 +79,7 @@ fn inputs_of(base: &Inputs, u: &[f64; 5]) -> Inputs {
 }
 
 /// F(X, U) of Eq. (28): body accelerations from Eq. (1), Euler rates from Eq. (29).
-pub fn f(m: &Model, x: &[f64; 8], u: &[f64; 5], base: &Inputs, psi: f64) -> [f64; 8] {
+pub(crate) fn f(m: &Model, x: &[f64; 8], u: &[f64; 5], base: &Inputs, psi: f64) -> [f64; 8] {
     let s = state_of(x, psi);
     let a = m.accelerations(&s, &inputs_of(base, u));
     let (p, q, r, th, ph) = (x[5], x[2], x[6], x[3], x[7]);

@@ -39,7 +39,7 @@
 
 use crate::linear::{self, LinearModel, Mat4};
 use crate::model::Model;
-use crate::trim::{self, TrimResult, TrimVar};
+use crate::trim::{self, TrimError, TrimResult, TrimVar};
 use nalgebra::{Complex, DMatrix, DVector};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -149,6 +149,7 @@ impl Block {
 pub const NEUTRAL_TOLERANCE_1_S: f64 = 1e-5;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Stability {
     Stable,
     Neutral,
@@ -566,16 +567,28 @@ fn named(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<(Mode, Space)> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepError {
     pub speed_m_s: f64,
-    pub message: String,
+    /// Why the speed could not be trimmed (kept whole: the worst equation, the best point).
+    pub trim: TrimError,
+}
+
+impl SweepError {
+    /// The reason, as text.
+    pub fn message(&self) -> String {
+        self.trim.to_string()
+    }
 }
 
 impl std::fmt::Display for SweepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "at {} m/s: {}", self.speed_m_s, self.message)
+        write!(f, "at {} m/s: {}", self.speed_m_s, self.trim)
     }
 }
 
-impl std::error::Error for SweepError {}
+impl std::error::Error for SweepError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.trim)
+    }
+}
 
 /// A sweep that went on past the speeds it could not trim.
 #[derive(Debug, Clone)]
@@ -606,7 +619,7 @@ pub fn sweep_partial(m: &Model, speeds: &[f64]) -> PartialSweep {
             }
             Err(e) => untrimmed.push(SweepError {
                 speed_m_s: v,
-                message: e.to_string(),
+                trim: e,
             }),
         }
     }

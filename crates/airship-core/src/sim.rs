@@ -37,6 +37,7 @@ pub fn from_vector(x: &StateVector) -> State {
 
 /// A command that a signal or schedule can drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Command {
     Elevator,
     Rudder,
@@ -61,6 +62,7 @@ impl Command {
 
 /// Shapes of an input signal; values in the command's SI unit (rad or N), added to the trim value.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Shape {
     Step {
         start_s: f64,
@@ -303,21 +305,76 @@ impl InputPlan {
     }
 }
 
-/// What an integrator carries between evaluations: the model, the plan, the input-only parts of
-/// the last evaluation and, for time-only plans, the last inputs with the times [a, b) they hold
-/// for (just t = a for plans that change continuously).
+/// What commands the vehicle: the hook the integrators call at every evaluation with the time
+/// and state, for speed holds, autopilots and controllers written outside this crate. An
+/// [`InputPlan`] (trim values, signals, schedule, speed hold) is one; [`simulate_with`] and
+/// [`fly_with`] take any.
+///
+/// `inputs` is called at every stage of a step (also of a rejected adaptive step), so it must
+/// depend only on its arguments and on state that changes in `step_done`, which the integrators
+/// call once per accepted step (integrate a PI term there).
+pub trait Controller {
+    /// The commands at time `t` (s) in state `s`.
+    fn inputs(&self, m: &Model, t: f64, s: &State) -> Inputs;
+    /// Whether the commands depend on the state (default true). False lets the integrators
+    /// reuse them over [`Controller::constant_interval`].
+    fn depends_on_state(&self) -> bool {
+        true
+    }
+    /// For commands that depend on time only: the interval [a, b) around t over which they do
+    /// not change, if known (default None: no reuse).
+    fn constant_interval(&self, _t: f64) -> Option<(f64, f64)> {
+        None
+    }
+    /// Called after every accepted step with its end time and state (default: nothing).
+    fn step_done(&mut self, _m: &Model, _t: f64, _s: &State) {}
+}
+
+/// A plan as a controller (borrowed: plans are not changed by flying them).
+struct PlanRef<'p>(&'p InputPlan);
+
+impl Controller for PlanRef<'_> {
+    #[inline]
+    fn inputs(&self, m: &Model, t: f64, s: &State) -> Inputs {
+        self.0.at(m, t, s)
+    }
+    #[inline]
+    fn depends_on_state(&self) -> bool {
+        self.0.depends_on_state()
+    }
+    #[inline]
+    fn constant_interval(&self, t: f64) -> Option<(f64, f64)> {
+        self.0.constant_interval(t)
+    }
+}
+
+impl Controller for InputPlan {
+    fn inputs(&self, m: &Model, t: f64, s: &State) -> Inputs {
+        self.at(m, t, s)
+    }
+    fn depends_on_state(&self) -> bool {
+        InputPlan::depends_on_state(self)
+    }
+    fn constant_interval(&self, t: f64) -> Option<(f64, f64)> {
+        InputPlan::constant_interval(self, t)
+    }
+}
+
+/// What an integrator carries between evaluations: the model, the controller, the input-only
+/// parts of the last evaluation and, for time-only controllers, the last inputs with the times
+/// [a, b) they hold for (just t = a for commands that change continuously).
 struct Evaluator<'a> {
     m: &'a Model,
-    plan: &'a InputPlan,
+    ctl: &'a mut dyn Controller,
     cache: ControlCache,
     last_inputs: Option<(f64, f64, Inputs)>,
 }
 
 impl<'a> Evaluator<'a> {
-    fn new(m: &'a Model, plan: &'a InputPlan) -> Self {
+    fn new(m: &'a Model, ctl: &'a mut dyn Controller) -> Self {
         Evaluator {
             m,
-            plan,
+            ctl,
             cache: ControlCache::new(m),
             last_inputs: None,
         }
@@ -327,9 +384,9 @@ impl<'a> Evaluator<'a> {
     #[inline]
     fn inputs(&mut self, t: f64, s: &State) -> &Inputs {
         let valid = matches!(self.last_inputs, Some((a, b, _)) if t == a || (a <= t && t < b));
-        if !valid || self.plan.depends_on_state() {
-            let u = self.plan.at(self.m, t, s);
-            let (a, b) = self.plan.constant_interval(t).unwrap_or((t, t));
+        if !valid || self.ctl.depends_on_state() {
+            let u = self.ctl.inputs(self.m, t, s);
+            let (a, b) = self.ctl.constant_interval(t).unwrap_or((t, t));
             self.last_inputs = Some((a, b, u));
         }
         &self.last_inputs.as_ref().expect("just set").2
@@ -355,6 +412,7 @@ impl<'a> Evaluator<'a> {
 
 /// Integrator choice.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Integrator {
     /// Classical 4th-order Runge-Kutta with a fixed step (s).
     Rk4 { step_s: f64 },
@@ -403,13 +461,21 @@ impl Integrator {
         }
     }
 
-    /// The number of steps a fixed-step run takes, or the fewest an adaptive run can take.
-    pub fn min_steps(&self, duration_s: f64) -> f64 {
-        let h = match *self {
+    /// The RK4 step, or the adaptive integrator's largest step (s).
+    pub fn step_s(&self) -> f64 {
+        match *self {
             Integrator::Rk4 { step_s } => step_s,
             Integrator::Adaptive { max_step_s, .. } => max_step_s,
-        };
-        (duration_s / h - 1e-9).ceil().max(0.0)
+        }
+    }
+
+    pub fn is_adaptive(&self) -> bool {
+        matches!(self, Integrator::Adaptive { .. })
+    }
+
+    /// The number of steps a fixed-step run takes, or the fewest an adaptive run can take.
+    pub fn min_steps(&self, duration_s: f64) -> f64 {
+        (duration_s / self.step_s() - 1e-9).ceil().max(0.0)
     }
 }
 
@@ -481,13 +547,39 @@ pub fn simulate(
     plan: &InputPlan,
     integrator: Integrator,
     duration_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    simulate_with(
+        m,
+        initial,
+        &mut PlanRef(plan),
+        integrator,
+        duration_s,
+        observe,
+    )
+}
+
+/// As [`simulate`], with any [`Controller`] commanding the vehicle.
+pub fn simulate_with(
+    m: &Model,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
     mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
 ) -> Result<SimStats, SimError> {
-    run(m, initial, plan, integrator, duration_s, |t, x, ev| {
-        let s = from_vector(x);
-        let u = *ev.inputs(t, &s);
-        observe(t, &s, &u)
-    })
+    run(
+        m,
+        initial,
+        controller,
+        integrator,
+        duration_s,
+        |t, x, ev| {
+            let s = from_vector(x);
+            let u = *ev.inputs(t, &s);
+            observe(t, &s, &u)
+        },
+    )
 }
 
 /// As [`simulate`], but `observe` sees the state at t = 0, every `interval_s` (times j * interval,
@@ -499,6 +591,27 @@ pub fn simulate_sampled(
     m: &Model,
     initial: &State,
     plan: &InputPlan,
+    integrator: Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    simulate_sampled_with(
+        m,
+        initial,
+        &mut PlanRef(plan),
+        integrator,
+        duration_s,
+        interval_s,
+        observe,
+    )
+}
+
+/// As [`simulate_sampled`], with any [`Controller`].
+pub fn simulate_sampled_with(
+    m: &Model,
+    initial: &State,
+    controller: &mut dyn Controller,
     integrator: Integrator,
     duration_s: f64,
     interval_s: f64,
@@ -520,23 +633,30 @@ pub fn simulate_sampled(
         observe(t, &s, &u)
     };
     match integrator {
-        Integrator::Rk4 { .. } => run(m, initial, plan, integrator, duration_s, |t, x, ev| {
-            if t == 0.0 {
-                return obs(t, x, ev);
-            }
-            if t + eps >= output_time(j, interval_s) || t >= duration_s - eps {
-                // The next output time after t, found directly (a loop would walk a tiny
-                // interval one output at a time).
-                j = ((t + eps) / interval_s).floor() as u64 + 1;
-                while output_time(j, interval_s) <= t + eps {
-                    j += 1;
+        Integrator::Rk4 { .. } => run(
+            m,
+            initial,
+            controller,
+            integrator,
+            duration_s,
+            |t, x, ev| {
+                if t == 0.0 {
+                    return obs(t, x, ev);
                 }
-                return obs(t, x, ev);
-            }
-            true
-        }),
+                if t + eps >= output_time(j, interval_s) || t >= duration_s - eps {
+                    // The next output time after t, found directly (a loop would walk a tiny
+                    // interval one output at a time).
+                    j = ((t + eps) / interval_s).floor() as u64 + 1;
+                    while output_time(j, interval_s) <= t + eps {
+                        j += 1;
+                    }
+                    return obs(t, x, ev);
+                }
+                true
+            },
+        ),
         Integrator::Adaptive { .. } => run_dense(
-            m, initial, plan, integrator, duration_s, interval_s, &mut obs,
+            m, initial, controller, integrator, duration_s, interval_s, &mut obs,
         ),
     }
 }
@@ -561,8 +681,19 @@ pub fn fly(
     integrator: Integrator,
     duration_s: f64,
 ) -> Result<(State, SimStats), SimError> {
+    fly_with(m, initial, &mut PlanRef(plan), integrator, duration_s)
+}
+
+/// As [`fly`], with any [`Controller`].
+pub fn fly_with(
+    m: &Model,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
+) -> Result<(State, SimStats), SimError> {
     let mut last = to_vector(initial);
-    let stats = run(m, initial, plan, integrator, duration_s, |_, x, _| {
+    let stats = run(m, initial, controller, integrator, duration_s, |_, x, _| {
         last = *x;
         true
     })?;
@@ -574,7 +705,7 @@ pub fn fly(
 fn run(
     m: &Model,
     initial: &State,
-    plan: &InputPlan,
+    ctl: &mut dyn Controller,
     integrator: Integrator,
     duration_s: f64,
     mut observe: impl FnMut(f64, &StateVector, &mut Evaluator) -> bool,
@@ -582,7 +713,7 @@ fn run(
     let mut x = to_vector(initial);
     let mut stats = SimStats::default();
     integrator.check(duration_s)?;
-    let mut ev = Evaluator::new(m, plan);
+    let mut ev = Evaluator::new(m, ctl);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
@@ -606,6 +737,7 @@ fn run(
                 stats.steps += 1;
                 stats.derivative_evaluations += 4;
                 check(t, &x)?;
+                ev.ctl.step_done(m, t, &from_vector(&x));
                 if !observe(t, &x, &mut ev) {
                     break;
                 }
@@ -636,7 +768,7 @@ fn run(
 fn run_dense(
     m: &Model,
     initial: &State,
-    plan: &InputPlan,
+    ctl: &mut dyn Controller,
     integrator: Integrator,
     duration_s: f64,
     interval_s: f64,
@@ -653,7 +785,7 @@ fn run_dense(
     };
     let mut x = to_vector(initial);
     let mut stats = SimStats::default();
-    let mut ev = Evaluator::new(m, plan);
+    let mut ev = Evaluator::new(m, ctl);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
@@ -850,6 +982,7 @@ fn dopri5(
             normalise_quaternion(&mut x5);
             *x = x5;
             check(t, x)?;
+            ev.ctl.step_done(ev.m, t, &from_vector(x));
             // The next step starts from the derivative at the accepted, renormalised point.
             k[0] = ev.deriv(t, x);
             stats.derivative_evaluations += 1;

@@ -54,6 +54,7 @@ impl AidAxis {
 
 /// A trim unknown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum TrimVar {
     Alpha,
     Beta,

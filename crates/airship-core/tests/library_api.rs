@@ -71,3 +71,87 @@ fn trim_params_act_and_default_to_the_documented_values() {
     let r = trim::trim_from(&m, &req, None);
     assert!(r.is_err(), "{r:?}");
 }
+
+/// A pitch-attitude hold written outside the crate: elevator = trim + kp (theta - theta0) + kd q
+/// (a positive elevator, trailing edge down, pitches the nose down), against a constant external
+/// nose-up moment. Counts its accepted steps.
+struct PitchHold {
+    trim: Inputs,
+    theta0: f64,
+    kp: f64,
+    kd: f64,
+    disturbance_n_m: f64,
+    steps: usize,
+}
+
+impl airship_core::sim::Controller for PitchHold {
+    fn inputs(&self, _m: &airship_core::Model, _t: f64, s: &State) -> Inputs {
+        let (_, theta, _) = s.euler();
+        let mut u = self.trim;
+        u.elevator_rad += self.kp * (theta - self.theta0) + self.kd * s.omega_rad_s.y;
+        u.external.moment.y += self.disturbance_n_m;
+        u
+    }
+    fn step_done(&mut self, _m: &airship_core::Model, _t: f64, _s: &State) {
+        self.steps += 1;
+    }
+}
+
+#[test]
+fn a_controller_written_outside_the_crate_closes_the_loop() {
+    use airship_core::sim::{self, Integrator};
+    let m = common::skyship();
+    let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
+    let theta0 = tr.theta_rad;
+    let worst = |kp: f64, kd: f64| -> (f64, usize, usize) {
+        let mut c = PitchHold {
+            trim: tr.inputs,
+            theta0,
+            kp,
+            kd,
+            disturbance_n_m: 20_000.0,
+            steps: 0,
+        };
+        let mut dev: f64 = 0.0;
+        let st = sim::simulate_with(
+            &m,
+            &tr.state,
+            &mut c,
+            Integrator::Rk4 { step_s: 0.02 },
+            60.0,
+            |_, s, _| {
+                dev = dev.max((s.euler().1 - theta0).abs());
+                true
+            },
+        )
+        .unwrap();
+        (dev, st.steps, c.steps)
+    };
+    let (open, _, _) = worst(0.0, 0.0);
+    let (closed, steps, seen) = worst(6.0, 10.0);
+    assert!(
+        open > 0.01,
+        "the disturbance pitches the open-loop ship: {open}"
+    );
+    assert!(
+        closed < 0.5 * open,
+        "the hold keeps theta: {closed} vs {open} rad"
+    );
+    assert_eq!(seen, steps, "step_done once per accepted step");
+    // An InputPlan through the hook gives exactly what `simulate` gives.
+    let plan = airship_core::sim::InputPlan {
+        base: tr.inputs,
+        ..Default::default()
+    };
+    let (a, _) = sim::fly(&m, &tr.state, &plan, Integrator::Rk4 { step_s: 0.05 }, 10.0).unwrap();
+    let mut p2 = plan.clone();
+    let (b, _) = sim::fly_with(
+        &m,
+        &tr.state,
+        &mut p2,
+        Integrator::Rk4 { step_s: 0.05 },
+        10.0,
+    )
+    .unwrap();
+    assert_eq!(a, b);
+}

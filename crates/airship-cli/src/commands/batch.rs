@@ -255,7 +255,7 @@ pub fn prepare(
             if scenarios.len() != 1 {
                 return Err(InputError("--variations applies to one scenario".into()));
             }
-            let rows = load_variations(path)?;
+            let rows = load_variations(path).map_err(InputError)?;
             let mut seen = std::collections::HashSet::new();
             if let Some((id, _)) = rows.iter().find(|(id, _)| !seen.insert(id.clone())) {
                 return Err(InputError(format!(

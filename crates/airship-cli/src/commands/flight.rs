@@ -594,10 +594,7 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
     let step = match o.step_s {
         Some(h) if !(h.is_finite() && h > 0.0) => return Err(bad("step")),
         Some(h) => h,
-        None => match sc.integrator {
-            sim::Integrator::Rk4 { step_s } => step_s,
-            sim::Integrator::Adaptive { max_step_s, .. } => max_step_s,
-        },
+        None => sc.integrator.step_s(),
     };
     if step > sc.duration_s {
         return Err(InputError(format!(
@@ -626,9 +623,10 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
         (None, sim::Integrator::Adaptive { rtol, .. }) => rtol,
         (None, _) => 1e-8,
     };
-    let kind = o.integrator.unwrap_or(match sc.integrator {
-        sim::Integrator::Rk4 { .. } => scenario::IntegratorKind::Rk4,
-        sim::Integrator::Adaptive { .. } => scenario::IntegratorKind::Adaptive,
+    let kind = o.integrator.unwrap_or(if sc.integrator.is_adaptive() {
+        scenario::IntegratorKind::Adaptive
+    } else {
+        scenario::IntegratorKind::Rk4
     });
     if o.tolerance.is_some() && kind == scenario::IntegratorKind::Rk4 {
         return Err(InputError(
@@ -749,10 +747,7 @@ pub fn simulate_cmd(
             "scenario {}: {} s at a step of {} s is {steps:.3e} steps, more than --max-steps {:.3e}: shorten the duration, lengthen the step or raise --max-steps",
             sc.spec.name,
             sc.duration_s,
-            match sc.integrator {
-                sim::Integrator::Rk4 { step_s } => step_s,
-                sim::Integrator::Adaptive { max_step_s, .. } => max_step_s,
-            },
+            sc.integrator.step_s(),
             opts.max_steps
         )));
     }

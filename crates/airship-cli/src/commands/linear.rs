@@ -230,7 +230,7 @@ pub fn modes_cmd(
             "block_coupling": [s.coupling.0, s.coupling.1],
             "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
-        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.message})).collect::<Vec<_>>(),
+        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": crate::commands::flight::trim_error(&e.trim)})).collect::<Vec<_>>(),
         "files": files_json(&files),
     });
     emit(as_json, &v, || {

@@ -211,7 +211,7 @@ pub fn forces(
             "Steady condition: speed {speed} m/s, alpha {alpha_deg} deg, beta {beta_deg} deg (body axes, about the CV)\n{:24} {:>11} {:>11} {:>11} {:>12} {:>12} {:>12}\n",
             "term", "Fx N", "Fy N", "Fz N", "Mx N m", "My N m", "Mz N m"
         );
-        for (n, w) in t.named().iter().chain(std::iter::once(&("total", total))) {
+        for (n, w) in t.named().chain(std::iter::once(("total", total))) {
             s += &format!(
                 "{:24} {:11.2} {:11.2} {:11.2} {:12.2} {:12.2} {:12.2}\n",
                 n, w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z
