@@ -253,3 +253,55 @@ pub fn write_figure(
     set.write(&format!("{stem}.svg"), svg.as_bytes())?;
     set.write(&format!("{stem}.png"), &png)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A figure like a flight's: three panels of two 2,000-point series each.
+    fn sample() -> Figure {
+        let x: Vec<f64> = (0..2000).map(|i| i as f64 * 0.05).collect();
+        let panel = |k: f64| Panel {
+            ylabel: format!("panel {k} [m/s]"),
+            series: vec![
+                Series {
+                    label: "sin".into(),
+                    x: x.clone(),
+                    y: x.iter().map(|t| (k * t).sin()).collect(),
+                    markers: false,
+                },
+                Series {
+                    label: "cos".into(),
+                    x: x.clone(),
+                    y: x.iter().map(|t| (k * t).cos()).collect(),
+                    markers: false,
+                },
+            ],
+            log_x: false,
+        };
+        Figure {
+            title: "Sample figure".into(),
+            xlabel: "t [s]".into(),
+            panels: vec![panel(1.0), panel(2.0), panel(3.0)],
+        }
+    }
+
+    /// Time of one `write_figure` (run with `--ignored --nocapture`, in release).
+    #[test]
+    #[ignore]
+    fn time_write_figure() {
+        let dir = tempfile::tempdir().unwrap();
+        let fig = sample();
+        for i in 0..5 {
+            let mut set =
+                crate::files::OutputSet::begin(&dir.path().join(format!("o{i}"))).unwrap();
+            let t = std::time::Instant::now();
+            write_figure(&mut set, "fig", &fig).unwrap();
+            println!(
+                "write_figure {i}: {:.1} ms",
+                t.elapsed().as_secs_f64() * 1e3
+            );
+            set.commit().unwrap();
+        }
+    }
+}
