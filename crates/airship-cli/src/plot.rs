@@ -1,4 +1,5 @@
-//! Minimal line plots: stacked panels rendered to SVG, rasterised to PNG with resvg.
+//! Minimal line plots: stacked panels rendered to SVG, rasterised to PNG with resvg (cargo
+//! feature `png`, on by default).
 
 use std::fmt::Write;
 
@@ -225,10 +226,37 @@ impl Figure {
     }
 }
 
-/// Rasterise an SVG string to PNG bytes (text uses the system's fonts, when it has any).
+/// The one font that text is rasterised with: DejaVu Sans, embedded so that a PNG is the same
+/// on every machine (its licence: assets/fonts/LICENSE-DejaVu.txt).
+#[cfg(feature = "png")]
+const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+/// The font database with only [`FONT`], built once per process.
+#[cfg(feature = "png")]
+fn fontdb() -> std::sync::Arc<resvg::usvg::fontdb::Database> {
+    static DB: std::sync::OnceLock<std::sync::Arc<resvg::usvg::fontdb::Database>> =
+        std::sync::OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = resvg::usvg::fontdb::Database::new();
+        db.load_font_data(FONT.to_vec());
+        // Every generic family (and any family the SVG names but the database lacks) falls back
+        // to it.
+        db.set_sans_serif_family("DejaVu Sans");
+        db.set_serif_family("DejaVu Sans");
+        db.set_monospace_family("DejaVu Sans");
+        std::sync::Arc::new(db)
+    })
+    .clone()
+}
+
+/// Rasterise an SVG string to PNG bytes (text in the embedded DejaVu Sans).
+#[cfg(feature = "png")]
 pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
-    let mut opt = resvg::usvg::Options::default();
-    opt.fontdb_mut().load_system_fonts();
+    let opt = resvg::usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        fontdb: fontdb(),
+        ..Default::default()
+    };
     let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| format!("SVG: {e}"))?;
     let size = tree.size().to_int_size();
     let mut pixmap =
@@ -241,17 +269,31 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
     pixmap.encode_png().map_err(|e| format!("PNG: {e}"))
 }
 
-/// Write SVG and PNG of a figure as STEM.svg and STEM.png of an output set.
+/// Write SVG and PNG of a figure as STEM.svg and STEM.png of an output set. Built without the
+/// `png` feature, only STEM.svg, and a note on stderr (once per process) says so.
 pub fn write_figure(
     set: &mut crate::files::OutputSet,
     stem: &str,
     fig: &Figure,
 ) -> Result<(), crate::error::Failure> {
     let svg = fig.to_svg();
-    let png =
-        svg_to_png(&svg).map_err(|e| crate::error::Failure::Io(format!("{stem}.png: {e}")))?;
-    set.write(&format!("{stem}.svg"), svg.as_bytes())?;
-    set.write(&format!("{stem}.png"), &png)
+    #[cfg(feature = "png")]
+    {
+        let png =
+            svg_to_png(&svg).map_err(|e| crate::error::Failure::Io(format!("{stem}.png: {e}")))?;
+        set.write(&format!("{stem}.svg"), svg.as_bytes())?;
+        set.write(&format!("{stem}.png"), &png)
+    }
+    #[cfg(not(feature = "png"))]
+    {
+        static NOTE: std::sync::Once = std::sync::Once::new();
+        NOTE.call_once(|| {
+            eprintln!(
+                "note: this airship was built without the `png` feature: plots are written as SVG only"
+            )
+        });
+        set.write(&format!("{stem}.svg"), svg.as_bytes())
+    }
 }
 
 #[cfg(test)]
@@ -284,6 +326,40 @@ mod tests {
             xlabel: "t [s]".into(),
             panels: vec![panel(1.0), panel(2.0), panel(3.0)],
         }
+    }
+
+    /// The same figure rasterises to the same bytes twice (one embedded font, no system fonts).
+    #[cfg(feature = "png")]
+    #[test]
+    fn png_is_reproducible() {
+        let mut fig = sample();
+        fig.panels.truncate(1);
+        let svg = fig.to_svg();
+        let a = svg_to_png(&svg).unwrap();
+        let b = svg_to_png(&svg).unwrap();
+        assert!(a.starts_with(b"\x89PNG"));
+        assert!(a == b, "two renderings differ");
+    }
+
+    /// Text is drawn: the title's pixels are not all white.
+    #[cfg(feature = "png")]
+    #[test]
+    fn png_has_text() {
+        let fig = Figure {
+            title: "Title".into(),
+            xlabel: String::new(),
+            panels: vec![],
+        };
+        let with = svg_to_png(&fig.to_svg()).unwrap();
+        let without = svg_to_png(
+            &Figure {
+                title: String::new(),
+                ..fig
+            }
+            .to_svg(),
+        )
+        .unwrap();
+        assert!(with != without, "the title left no mark");
     }
 
     /// Time of one `write_figure` (run with `--ignored --nocapture`, in release).

@@ -6,8 +6,9 @@ use airship_core::modes;
 use airship_core::sim::{self, InputPlan, Integrator, Shape, Signal};
 use airship_core::trim::{self, TrimRequest};
 use airship_core::{Inputs, Model, State, VehicleSpec};
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector3};
+use std::hint::black_box;
 use std::time::Duration;
 
 fn skyship() -> Model {
