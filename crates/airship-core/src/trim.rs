@@ -540,10 +540,8 @@ pub fn trim_from(
         let active: Vec<bool> = (0..n)
             .map(|k| (z[k] <= lo[k] && grad[k] > 0.0) || (z[k] >= hi[k] && grad[k] < 0.0))
             .collect();
-        for k in 0..n {
-            if active[k] {
-                jac.column_mut(k).fill(0.0);
-            }
+        for (k, _) in active.iter().enumerate().filter(|(_, a)| **a) {
+            jac.column_mut(k).fill(0.0);
         }
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * rv;

@@ -243,7 +243,7 @@ fn item09_hand_made_blocks_get_the_names_of_their_eigenvalues_and_eigenvectors()
     // the pair is not the pendulum, the two real roll roots are.
     let mut a = block(0.0, 2, 0.0, 1, 3, 3.0, 1.0);
     a[(0, 0)] = -0.5;
-    a[(0, 2)] = -1.0 * (10.0 / 15.0); // dimensional: nondimensional r = r * 15 / 10
+    a[(0, 2)] = -(10.0 / 15.0); // dimensional: nondimensional r = r * 15 / 10
     a[(2, 0)] = 2.0 * (15.0 / 10.0);
     a[(2, 2)] = -0.5;
     let ms = lat(a);

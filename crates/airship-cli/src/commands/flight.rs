@@ -923,7 +923,7 @@ pub fn record_csv<W: Write>(
                 return false;
             }
             let at_end = t >= duration_s - 1e-9 * interval_s;
-            if k % stride == 0 || at_end {
+            if k.is_multiple_of(stride) || at_end {
                 let (phi, theta, _) = s.euler();
                 let ap = limits::applied(m, u).0;
                 plot_rows.push([

@@ -23,7 +23,7 @@ pub fn ellipsoid() -> Model {
     Model::new(&ellipsoid_spec()).unwrap()
 }
 /// The Skyship-500 with its fins turned to a + tail (lower, starboard, upper, port) and the
-/// + tail's mixing (rudder on the vertical fins, elevator on the horizontal ones, gain 1), for
+/// plus tail's mixing (rudder on the vertical fins, elevator on the horizontal ones, gain 1), for
 /// tests of a single fin's term whose closed form is simplest with the fin normal along an axis.
 pub fn plus_tail_skyship() -> Model {
     let mut s = skyship_spec();
