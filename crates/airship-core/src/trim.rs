@@ -626,7 +626,7 @@ pub fn trim_from(
             acc
         }
     });
-    if !(value <= req.params.accept_residual) {
+    if value.is_nan() || value > req.params.accept_residual {
         return Err(TrimError {
             equation: EQUATIONS[worst],
             residual: value,
