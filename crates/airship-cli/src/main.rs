@@ -485,7 +485,10 @@ fn main() {
     };
     airship_cli::files::install_signal_handler();
     if let Err(e) = run(cli) {
-        airship_cli::warn!("error: {e}");
+        match e {
+            Failure::Partial(_) => airship_cli::warn!("partial result: {e}"),
+            _ => airship_cli::warn!("error: {e}"),
+        }
         std::process::exit(e.exit_code());
     }
 }

@@ -488,6 +488,13 @@ fn item10_command_line_values_out_of_range_or_repeated_are_refused() {
         assert_eq!(c, 2, "{args:?}: {e}");
         assert!(e.len() < 300, "short message, no 309-digit echo: {e}");
     }
+    // A sweep of absurd rudder angles is refused with a short message (it printed 300 digits).
+    let (c, _, e) = airship_in(
+        d.path(),
+        &["turn", "--speed", "12", "--rudder", "-1e300:1e300:1e299"],
+    );
+    assert_eq!(c, 2, "{e}");
+    assert!(e.len() < 200, "{e}");
     write(d.path(), "dup.csv", "run,mass.total_kg\na,5000\na,5100\n");
     let (c, _, e) = airship_in(d.path(), &["batch", "--variations", "dup.csv"]);
     assert_eq!(c, 2, "{e}");

@@ -352,6 +352,11 @@ pub fn turn_report(
             trim::HOVER_SPEED_M_S
         )));
     }
+    if let Some(r) = rudders_deg.iter().find(|r| r.abs() > 360.0) {
+        return Err(Failure::Input(format!(
+            "--rudder: {r:e} deg is outside -360..360 deg"
+        )));
+    }
     if trim::control_limit(m, TrimVar::Rudder) == 0.0 {
         return Err(Failure::Input(format!(
             "no flap of {} responds to the rudder (no fin has a flap with a rudder gain): there is no rudder to sweep",
