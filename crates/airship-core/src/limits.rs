@@ -78,7 +78,8 @@ impl Saturation {
 pub fn applied(m: &Model, u: &Inputs) -> (Inputs, Saturation) {
     let mut a = *u;
     let mut s = Saturation::default();
-    let flaps: Vec<_> = m.fins.iter().filter_map(|f| f.flap.as_ref()).collect();
+    // An iterator, not a collected Vec: this runs once per recorded row.
+    let flaps = || m.fins.iter().filter_map(|f| f.flap.as_ref());
     let gains = |f: &crate::terms::control_surface::Flap| -> [f64; 3] {
         [f.gains.elevator, f.gains.rudder, f.gains.aileron]
     };
@@ -95,7 +96,7 @@ pub fn applied(m: &Model, u: &Inputs) -> (Inputs, Saturation) {
         }
         let dir = x.signum();
         let mut beyond: Option<f64> = None; // the command (along dir) where the last flap saturates
-        for f in &flaps {
+        for f in flaps() {
             let g = gains(f);
             if g[ch] == 0.0 {
                 continue;
@@ -124,7 +125,7 @@ pub fn applied(m: &Model, u: &Inputs) -> (Inputs, Saturation) {
         rudder: u.rudder_rad,
         aileron: u.aileron_rad,
     };
-    s.flap = flaps.iter().any(|f| {
+    s.flap = flaps().any(|f| {
         let raw = f.gains.elevator * cmd.elevator
             + f.gains.rudder * cmd.rudder
             + f.gains.aileron * cmd.aileron;

@@ -470,15 +470,19 @@ airspeed_m_s,alpha_deg,beta_deg,elevator_deg,rudder_deg,aileron_deg,thrust_n,vec
 pub const COMMAND_COLUMNS: &str =
     ",elevator_cmd_deg,rudder_cmd_deg,aileron_cmd_deg,thrust_cmd_n,vectoring_cmd_deg,saturated";
 
+/// What [`csv_row`] computed besides the line, for the plot and the saturation log.
+pub struct RowData {
+    pub airspeed_m_s: f64,
+    pub alpha_rad: f64,
+    pub beta_rad: f64,
+    /// The commands as applied.
+    pub applied: Inputs,
+    pub saturation: Saturation,
+}
+
 /// One CSV row of the commands `u`: the inputs as applied, then the raw commands and the
-/// saturation flags; also returns (airspeed, alpha, beta) and the applied inputs' saturation.
-pub fn csv_row(
-    m: &Model,
-    t: f64,
-    s: &State,
-    u: &Inputs,
-    line: &mut String,
-) -> (f64, f64, f64, Saturation) {
+/// saturation flags.
+pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> RowData {
     line.clear();
     let (a, sat) = limits::applied(m, u);
     let ad = airship_core::aero::air_data(m, s);
@@ -534,7 +538,13 @@ pub fn csv_row(
     }
     line.push(',');
     line.push_str(&sat.bits().to_string());
-    (v, alpha, beta, sat)
+    RowData {
+        airspeed_m_s: v,
+        alpha_rad: alpha,
+        beta_rad: beta,
+        applied: a,
+        saturation: sat,
+    }
 }
 
 /// Command-line overrides of a scenario's integration settings, and the run's limits.
@@ -916,8 +926,8 @@ pub fn record_csv<W: Write>(
         duration_s,
         interval_s,
         |t, s, u| {
-            let (v, a, b, st) = csv_row(m, t, s, u, &mut line);
-            sat.add(t, st);
+            let row = csv_row(m, t, s, u, &mut line);
+            sat.add(t, row.saturation);
             if let Err(e) = writeln!(w, "{line}") {
                 io_err = Some(e);
                 return false;
@@ -925,12 +935,12 @@ pub fn record_csv<W: Write>(
             let at_end = t >= duration_s - 1e-9 * interval_s;
             if k.is_multiple_of(stride) || at_end {
                 let (phi, theta, _) = s.euler();
-                let ap = limits::applied(m, u).0;
+                let ap = row.applied;
                 plot_rows.push([
                     t,
-                    v,
-                    a.to_degrees(),
-                    b.to_degrees(),
+                    row.airspeed_m_s,
+                    row.alpha_rad.to_degrees(),
+                    row.beta_rad.to_degrees(),
                     s.omega_rad_s.y.to_degrees(),
                     s.omega_rad_s.z.to_degrees(),
                     theta.to_degrees(),
