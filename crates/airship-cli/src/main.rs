@@ -97,17 +97,17 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override the scenario's duration (s).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Override the integrator.
         #[arg(long, value_enum)]
         integrator: Option<airship_cli::scenario::IntegratorKind>,
         /// Override the RK4 step (or the adaptive integrator's largest step), s. Must not exceed
         /// the duration or the shortest feature of the inputs (a doublet's half period, ...).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         step: Option<f64>,
         /// Override the adaptive integrator's tolerance.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         tolerance: Option<f64>,
         /// Write no files (the default without --out; kept for scripts, refused with --out).
         #[arg(long, conflicts_with = "out")]
@@ -116,10 +116,10 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Refuse a run whose time history would be larger than this (MiB), before it starts.
-        #[arg(long, default_value_t = 1024.0)]
+        #[arg(long, default_value_t = 1024.0, allow_hyphen_values = true)]
         max_output_mib: f64,
         /// Refuse a run that would take more integration steps than this.
-        #[arg(long, default_value_t = 100_000_000.0)]
+        #[arg(long, default_value_t = 100_000_000.0, allow_hyphen_values = true)]
         max_steps: f64,
     },
     /// Trim in steady straight flight: states, controls and the residual of every equation.
@@ -223,7 +223,7 @@ enum Command {
         /// fins[*].stall_angle_deg, ...), one row of values per run.
         #[arg(long)]
         variations: Option<String>,
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Worker threads (default: all cores).
         #[arg(long)]

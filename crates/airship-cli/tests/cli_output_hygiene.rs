@@ -565,3 +565,14 @@ fn plots_leave_out_all_zero_traces_and_mark_discrete_points() {
         "title in the user's unit"
     );
 }
+
+#[test]
+fn item11_negative_numbers_for_simulate_flags_get_the_real_reason() {
+    // `--duration -5` used to get clap's "unexpected argument '-5'", as `--speed -5` did.
+    let d = tempfile::tempdir().unwrap();
+    for f in ["--duration", "--step", "--max-steps"] {
+        let (c, _, e) = airship_in(d.path(), &["simulate", f, "-5"]);
+        assert_eq!(c, 2, "{f}: {e}");
+        assert!(!e.contains("unexpected argument"), "{f}: {e}");
+    }
+}
