@@ -9,6 +9,7 @@ fn main() {
     let spec: VehicleSpec =
         toml::from_str(include_str!("../../../vehicles/skyship500.toml")).unwrap();
     let m = Model::new(&spec).unwrap();
+    let blocks = added_mass::Blocks::of(m.added_mass());
     let s = State {
         velocity_m_s: Vector3::new(12.8, 0.6, 0.9),
         omega_rad_s: Vector3::new(0.01, 0.02, -0.03),
@@ -48,55 +49,57 @@ fn main() {
     t!("terms", m.terms(black_box(&s), black_box(&u)));
     t!(
         "gravity",
-        gravity::gravity(m.mass_kg, m.g, &m.cg_m, black_box(&Vector3::z()))
+        gravity::gravity(
+            m.mass_kg(),
+            m.gravity_m_s2(),
+            &m.cg_m(),
+            black_box(&Vector3::z())
+        )
     );
     t!(
         "inertial",
         inertia::inertial(
-            m.mass_kg,
-            &m.cg_m,
-            &m.inertia_cv,
+            m.mass_kg(),
+            &m.cg_m(),
+            &m.inertia_cv(),
             black_box(&s.velocity_m_s),
             &s.omega_rad_s
         )
     );
-    t!(
-        "coupling",
-        added_mass::coupling(&m.added_mass_blocks, black_box(&air))
-    );
-    t!("crossflow", m.crossflow.eval(1.225, black_box(&air)));
+    t!("coupling", added_mass::coupling(&blocks, black_box(&air)));
+    t!("crossflow", m.crossflow().eval(1.225, black_box(&air)));
     t!("fin flow x4", {
         let mut a = 0.0;
-        for f in &m.fins {
+        for f in m.fins() {
             a += f.aero.flow(1.225, black_box(&air)).alpha;
         }
         a
     });
-    let flows: Vec<_> = m.fins.iter().map(|f| f.aero.flow(1.225, &air)).collect();
+    let flows: Vec<_> = m.fins().iter().map(|f| f.aero.flow(1.225, &air)).collect();
     t!("fin normal x4", {
         let mut a = airship_core::Wrench::ZERO;
-        for (f, fl) in m.fins.iter().zip(&flows) {
+        for (f, fl) in m.fins().iter().zip(&flows) {
             a += f.aero.normal_force(black_box(fl));
         }
         a
     });
     t!("fin downwash x4", {
         let mut a = airship_core::Wrench::ZERO;
-        for (f, fl) in m.fins.iter().zip(&flows) {
+        for (f, fl) in m.fins().iter().zip(&flows) {
             a += f.downwash.eval(&f.aero, black_box(fl));
         }
         a
     });
     t!("fin axial x4", {
         let mut a = airship_core::Wrench::ZERO;
-        for (f, fl) in m.fins.iter().zip(&flows) {
+        for (f, fl) in m.fins().iter().zip(&flows) {
             a += f.aero.axial_drag(1.225, black_box(fl));
         }
         a
     });
     t!("flap x4", {
         let mut a = airship_core::Wrench::ZERO;
-        for (f, fl) in m.fins.iter().zip(&flows) {
+        for (f, fl) in m.fins().iter().zip(&flows) {
             if let Some(fp) = &f.flap {
                 a += fp.eval(1.225, black_box(fl), 0.05);
             }
@@ -105,13 +108,13 @@ fn main() {
     });
     t!("thrust x2", {
         let mut a = airship_core::Wrench::ZERO;
-        for th in &m.thrusters {
+        for th in m.thrusters() {
             a += th.eval(black_box(2000.0), 0.0);
         }
         a
     });
     t!(
         "mass inverse",
-        m.total_mass_inverse * black_box(nalgebra::Vector6::repeat(1.0))
+        m.total_mass_inverse() * black_box(nalgebra::Vector6::repeat(1.0))
     );
 }

@@ -36,42 +36,42 @@ pub struct FinReverse {
 
 #[derive(Debug, Clone)]
 pub struct Model {
-    pub spec: VehicleSpec,
-    pub hull: Hull,
-    pub lamb: LambFactors,
-    pub rho: f64,
-    pub g: f64,
-    pub wind_ned: Vector3<f64>,
-    pub mass_kg: f64,
+    pub(crate) spec: VehicleSpec,
+    pub(crate) hull: Hull,
+    pub(crate) lamb: LambFactors,
+    pub(crate) rho: f64,
+    pub(crate) g: f64,
+    pub(crate) wind_ned: Vector3<f64>,
+    pub(crate) mass_kg: f64,
     /// CG relative to the CV (body frame).
-    pub cg_m: Vector3<f64>,
+    pub(crate) cg_m: Vector3<f64>,
     /// Inertia tensor about the CV.
-    pub inertia_cv: Matrix3<f64>,
+    pub(crate) inertia_cv: Matrix3<f64>,
     /// Rigid-body mass matrix of Eq. (2), about the CV.
-    pub mass_matrix: Matrix6<f64>,
-    pub added_mass_hull: Matrix6<f64>,
-    pub added_mass_fins: Matrix6<f64>,
+    pub(crate) mass_matrix: Matrix6<f64>,
+    pub(crate) added_mass_hull: Matrix6<f64>,
+    pub(crate) added_mass_fins: Matrix6<f64>,
     /// M_A = M_AH + M_AF (Eq. 7).
-    pub added_mass: Matrix6<f64>,
-    pub added_mass_blocks: Blocks,
+    pub(crate) added_mass: Matrix6<f64>,
+    pub(crate) added_mass_blocks: Blocks,
     /// The added mass of the velocity coupling of Eq. (6): M_A (the paper's form) or M_AH
     /// (`fin_added_mass_coupling = "mass_matrix_only"`).
-    pub coupling_added_mass: Matrix6<f64>,
-    pub coupling_blocks: Blocks,
+    pub(crate) coupling_added_mass: Matrix6<f64>,
+    pub(crate) coupling_blocks: Blocks,
     /// M + the coupling's added mass: without wind, the rigid-body inertial terms and the
     /// added-mass coupling are one Kirchhoff expression in it.
-    pub total_mass: SplitMatrix6,
+    pub(crate) total_mass: SplitMatrix6,
     /// (M + M_A)^-1 as applied on the derivative path.
-    pub total_mass_inverse_op: SplitMatrix6,
+    pub(crate) total_mass_inverse_op: SplitMatrix6,
     /// (M + M_A)^-1.
-    pub total_mass_inverse: Matrix6<f64>,
-    pub crossflow: CrossflowGeometry,
+    pub(crate) total_mass_inverse: Matrix6<f64>,
+    pub(crate) crossflow: CrossflowGeometry,
     /// C_DH0 S_H (m^2).
-    pub hull_axial_cd_area_m2: f64,
-    pub fins: Vec<FinModel>,
+    pub(crate) hull_axial_cd_area_m2: f64,
+    pub(crate) fins: Vec<FinModel>,
     /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
-    pub fin_batches: Vec<Option<FinBatch>>,
-    pub thrusters: Vec<Thruster>,
+    pub(crate) fin_batches: Vec<Option<FinBatch>>,
+    pub(crate) thrusters: Vec<Thruster>,
     /// This model's identity (unique per `Model::new`), so a [`crate::ControlCache`] filled
     /// for another model is never reused for this one.
     pub(crate) id: u64,
@@ -84,8 +84,8 @@ static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU6
 /// longitudinal (u, w, q) and lateral (v, p, r) motions, as for any vehicle symmetric about its
 /// x-z plane: half the multiplications on the derivative path.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SplitMatrix6 {
-    pub full: Matrix6<f64>,
+pub(crate) struct SplitMatrix6 {
+    pub(crate) full: Matrix6<f64>,
     /// (longitudinal, lateral) blocks, when every cross entry is exactly zero.
     split: Option<(Matrix3<f64>, Matrix3<f64>)>,
 }
@@ -497,6 +497,97 @@ impl Model {
         })
     }
 
+    /// The vehicle this model was built from (a copy: build a new model to change it).
+    pub fn spec(&self) -> &VehicleSpec {
+        &self.spec
+    }
+    /// The hull's geometry (profile, volume, CV).
+    pub fn hull(&self) -> &Hull {
+        &self.hull
+    }
+    /// Lamb's inertia factors k1, k2, k' at the hull's fineness.
+    pub fn lamb(&self) -> &LambFactors {
+        &self.lamb
+    }
+    /// The air density the density-dependent terms (M_A, M + M_A and its inverse, buoyancy) were
+    /// built for (kg/m^3). [`Model::with_air_density`] rebuilds them for another.
+    pub fn air_density_kg_m3(&self) -> f64 {
+        self.rho
+    }
+    /// Gravitational acceleration (m/s^2).
+    pub fn gravity_m_s2(&self) -> f64 {
+        self.g
+    }
+    /// The vehicle file's steady wind, velocity of the air in NED (m/s).
+    pub fn wind_ned_m_s(&self) -> Vector3<f64> {
+        self.wind_ned
+    }
+    /// Total mass including lifting gas and ballonet air (kg).
+    pub fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+    /// CG relative to the CV, body axes (m).
+    pub fn cg_m(&self) -> Vector3<f64> {
+        self.cg_m
+    }
+    /// Inertia tensor about the CV, body axes (kg m^2).
+    pub fn inertia_cv(&self) -> &Matrix3<f64> {
+        &self.inertia_cv
+    }
+    /// Rigid-body mass matrix M of Eq. (2), about the CV.
+    pub fn mass_matrix(&self) -> &Matrix6<f64> {
+        &self.mass_matrix
+    }
+    /// The hull's added mass M_AH (Eq. 7).
+    pub fn added_mass_hull(&self) -> &Matrix6<f64> {
+        &self.added_mass_hull
+    }
+    /// The fins' added mass M_AF (Eqs. 8-10).
+    pub fn added_mass_fins(&self) -> &Matrix6<f64> {
+        &self.added_mass_fins
+    }
+    /// M_A = M_AH + M_AF (Eq. 7).
+    pub fn added_mass(&self) -> &Matrix6<f64> {
+        &self.added_mass
+    }
+    /// The added mass the velocity coupling of Eq. (6) uses: M_A, or M_AH with
+    /// `fin_added_mass_coupling = "mass_matrix_only"`.
+    pub fn coupling_added_mass(&self) -> &Matrix6<f64> {
+        &self.coupling_added_mass
+    }
+    /// M + the coupling's added mass.
+    pub fn total_mass(&self) -> &Matrix6<f64> {
+        &self.total_mass.full
+    }
+    /// (M + M_A)^-1.
+    pub fn total_mass_inverse(&self) -> &Matrix6<f64> {
+        &self.total_mass_inverse
+    }
+    /// The hull's crossflow integrals (Eqs. 11-15), forward and reverse flow.
+    pub fn crossflow(&self) -> &CrossflowGeometry {
+        &self.crossflow
+    }
+    /// C_DH0 S_H of the hull's axial drag (Eq. 23), m^2.
+    pub fn hull_axial_cd_area_m2(&self) -> f64 {
+        self.hull_axial_cd_area_m2
+    }
+    /// The fins, in file order.
+    pub fn fins(&self) -> &[FinModel] {
+        &self.fins
+    }
+    /// The thrusters, in file order.
+    pub fn thrusters(&self) -> &[Thruster] {
+        &self.thrusters
+    }
+
+    /// The same vehicle in air of another density: every density-dependent quantity (M_A, M + M_A
+    /// and its inverse, the buoyancy) is rebuilt, not scaled after the fact.
+    pub fn with_air_density(&self, air_density_kg_m3: f64) -> Result<Model, SpecError> {
+        let mut spec = self.spec.clone();
+        spec.environment.air_density_kg_m3 = air_density_kg_m3;
+        Model::new(&spec)
+    }
+
     /// Mass of the displaced air (kg).
     pub fn displaced_air_kg(&self) -> f64 {
         self.rho * self.hull.volume_m3
@@ -508,5 +599,108 @@ impl Model {
     }
     pub fn reference_length_m(&self) -> f64 {
         self.hull.volume_m3.cbrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The derivative path's internal fast forms against their plain definitions.
+    use super::*;
+    use crate::terms::AirMotion;
+
+    fn spec_of(name: &str) -> VehicleSpec {
+        let text = match name {
+            "skyship500" => include_str!("../../../vehicles/skyship500.toml"),
+            "lotte" => include_str!("../../../vehicles/lotte.toml"),
+            _ => include_str!("../../../vehicles/ellipsoid.toml"),
+        };
+        toml::from_str(text).expect("shipped vehicle parses")
+    }
+    fn skyship_spec() -> VehicleSpec {
+        spec_of("skyship500")
+    }
+    fn model(name: &str) -> Model {
+        Model::new(&spec_of(name)).unwrap()
+    }
+    fn skyship() -> Model {
+        model("skyship500")
+    }
+    fn air(v: [f64; 3], w: [f64; 3]) -> AirMotion {
+        AirMotion {
+            v_air: Vector3::from(v),
+            omega: Vector3::from(w),
+        }
+    }
+
+    #[test]
+    fn symmetric_vehicles_have_exactly_decoupled_mass_matrices() {
+        // A vehicle symmetric about its x-z plane cannot couple longitudinal (u, w, q) and lateral
+        // (v, p, r) accelerations. With fin normals exact at right angles the zeros are exact, and the
+        // derivative path applies M + M_A and its inverse as two 3x3 blocks.
+        for m in [skyship(), model("lotte"), model("ellipsoid")] {
+            assert!(m.total_mass.is_split(), "{}", m.spec.name);
+            assert!(m.total_mass_inverse_op.is_split(), "{}", m.spec.name);
+        }
+        // The split product equals the full one; an asymmetric matrix is not split.
+        let m = skyship();
+        let x = nalgebra::Vector6::new(1.0, -2.0, 3.0, -0.5, 0.25, 0.7);
+        let full = m.total_mass_inverse * x;
+        assert!((m.total_mass_inverse_op.apply(&x) - full).norm() <= 1e-15 * full.norm());
+        let mut a = m.total_mass.full;
+        a[(0, 1)] = 1.0;
+        let op = SplitMatrix6::new(a);
+        assert!(!op.is_split());
+        assert_eq!(op.apply(&x), a * x);
+        // A CG off the plane of symmetry couples them.
+        let mut spec = skyship_spec();
+        spec.mass.cg_m[1] = 0.3;
+        assert!(!Model::new(&spec).unwrap().total_mass.is_split());
+    }
+
+    #[test]
+    fn batched_fin_flows_match_the_per_fin_flow() {
+        // The derivative path computes the fins' flows four at a time (packed SSE2 on x86-64). They must
+        // equal FinAero::flow: u, v_n and q0 to rounding of the regrouped dot product, alpha to a few
+        // ulps (the clamp acts on the tangent, not the angle), over forward, reverse, hover, stalled and
+        // zero-incidence flows (speed with them); and the packed lanes must equal the scalar reference bit for bit.
+        let m = skyship();
+        let batch = m.fin_batches[0]
+            .as_ref()
+            .expect("Skyship fins stall at 25 deg: batched");
+        assert_eq!(batch.len, 4);
+        let cases = [
+            ([12.0, 0.4, -0.3], [0.01, -0.02, 0.03]),
+            ([-4.0, 1.5, 2.0], [0.0, 0.05, -0.1]),
+            ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            ([0.0, 0.0, 0.5], [0.0, 0.0, 0.0]),
+            ([3.0, -9.0, 12.0], [0.2, -0.3, 0.1]),
+            ([25.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            ([1e-12, 1e-14, -1e-13], [1e-15, 0.0, 0.0]),
+        ];
+        for (v, w) in cases {
+            let a = air(v, w);
+            let flows = batch.flows(1.225, &a);
+            for (i, fin) in m.fins.iter().enumerate() {
+                let want = fin.aero.flow(1.225, &a);
+                let got = flows[i];
+                let tol = 1e-15 * (1.0 + want.u.abs() + want.v_n.abs());
+                assert!((got.u - want.u).abs() <= tol && (got.v_n - want.v_n).abs() <= tol);
+                assert!((got.q0 - want.q0).abs() <= 1e-14 * (1.0 + want.q0));
+                assert!((got.speed - want.speed).abs() <= 1e-15 * (1.0 + want.speed));
+                assert!(
+                    (got.speed * got.speed * 0.5 * 1.225 - got.q0).abs() <= 1e-13 * (1.0 + got.q0)
+                );
+                assert!(
+                    (got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON,
+                    "{v:?} {w:?} fin {i}"
+                );
+            }
+            #[cfg(target_arch = "x86_64")]
+            assert_eq!(batch.lanes_sse2(&a), batch.lanes_scalar(&a));
+        }
+        // A fin that stalls above 33 deg keeps its batch on the per-fin path.
+        let mut spec = skyship_spec();
+        spec.fins[1].stall_angle_deg = 40.0;
+        assert!(Model::new(&spec).unwrap().fin_batches[0].is_none());
     }
 }

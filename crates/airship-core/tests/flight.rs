@@ -8,7 +8,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
 fn neutral(mut s: airship_core::VehicleSpec) -> Model {
-    let v = Model::new(&s).unwrap().hull.volume_m3;
+    let v = Model::new(&s).unwrap().hull().volume_m3;
     s.mass.total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).unwrap()
 }
@@ -44,8 +44,8 @@ fn pitch_pendulum_period_matches_the_mass_matrix_closed_form() {
     // below the CV, I_yy = 850,900 kg m^2 about the CG, so I_yy,CV = I_yy + m z_g^2 (parallel axes)
     // and M[u][q] = m z_g (Eq. 2); the added mass M_A is the model's (pinned by the added-mass tests).
     let m = neutral(common::skyship_spec());
-    let (mass, zg) = (m.mass_kg, 5.18);
-    let a = &m.added_mass;
+    let (mass, zg) = (m.mass_kg(), 5.18);
+    let a = &m.added_mass();
     let ix = [0usize, 2, 4];
     let mut lon = nalgebra::Matrix3::from_fn(|r, c| a[(ix[r], ix[c])]);
     lon[(0, 0)] += mass;
@@ -266,7 +266,7 @@ fn trim_fails_clearly_when_the_controls_cannot_hold_the_ship() {
             .contains("the normal force (wdot) equation does not close"),
         "{e}"
     );
-    let want = 500.0 / (m.mass_kg + m.added_mass[(2, 2)]);
+    let want = 500.0 / (m.mass_kg() + m.added_mass()[(2, 2)]);
     assert!(
         (e.residual - want).abs() < 0.02 * want,
         "{} vs {want}",
@@ -281,7 +281,7 @@ fn trim_fails_clearly_when_the_controls_cannot_hold_the_ship() {
     ];
     let r = trim::trim(&m, &req).unwrap();
     // The aid carries the heaviness: 500 kg x g (plus the profile's sub-kg heaviness).
-    let want = -(m.mass_kg - m.displaced_air_kg()) * m.g;
+    let want = -(m.mass_kg() - m.displaced_air_kg()) * m.gravity_m_s2();
     assert!(
         (r.inputs.external.force.z - want).abs() < 1e-6 * want.abs(),
         "{:?}",

@@ -33,7 +33,7 @@ fn a_control_cache_met_with_another_model_is_not_reused() {
     // Lotte has no flaps; the Skyship-500 has four (more flaps than the cache holds).
     for m in [&lotte, &sky, &plus, &sky] {
         let d = m.derivative_cached(&s, &u, &mut cache);
-        assert_eq!(d, m.derivative(&s, &u), "{}", m.spec.name);
+        assert_eq!(d, m.derivative(&s, &u), "{}", m.spec().name);
     }
 }
 
@@ -42,7 +42,7 @@ fn air_data_inverts_air_velocity() {
     let m = common::skyship();
     for (v, a, b) in [(12.0, 0.1, -0.05), (3.0, -0.4, 0.3), (25.0, 0.0, 0.0)] {
         let s = State {
-            velocity_m_s: aero::air_velocity(v, a, b) + m.wind_ned,
+            velocity_m_s: aero::air_velocity(v, a, b) + m.wind_ned_m_s(),
             ..State::rest()
         };
         let ad = aero::air_data(&m, &s);

@@ -38,7 +38,7 @@ fn pitch_row_of_a_matches_the_munk_derivative() {
     for t in &mut s.thrusters {
         t.position_m = [0.0, t.position_m[1], 0.0];
     }
-    s.mass.total_kg = 1.225 * Model::new(&s).unwrap().hull.volume_m3; // exactly neutral
+    s.mass.total_kg = 1.225 * Model::new(&s).unwrap().hull().volume_m3; // exactly neutral
     let m = Model::new(&s).unwrap();
     let tr = trim::trim(
         &m,
@@ -54,16 +54,16 @@ fn pitch_row_of_a_matches_the_munk_derivative() {
     .unwrap();
     let lm = linear::linearize(&m, &tr, linear::RELATIVE_STEP);
     let u = tr.state.velocity_m_s.x;
-    let mt = m.mass_matrix + m.added_mass;
+    let mt = m.mass_matrix() + m.added_mass();
     // Rows of A in paper order -> body accelerations [udot, vdot, wdot, pdot, qdot, rdot].
     let rows = [0usize, 4, 1, 5, 2, 6];
     let col_w = 1;
     let dmdw: f64 = (0..6).map(|k| mt[(4, k)] * lm.a[(rows[k], col_w)]).sum();
     // The Munk moment comes from the coupling's added mass (M_AH for this vehicle's
     // `mass_matrix_only` option); the inertia from the whole M + M_A.
-    let ma = &m.coupling_added_mass;
+    let ma = &m.coupling_added_mass();
     let munk = (ma[(2, 2)] - ma[(0, 0)]) * u;
-    let cf = &m.crossflow;
+    let cf = &m.crossflow();
     let pot = -1.225 * u * cf.k2_minus_k1 * cf.forward.int_ds_x;
     let want = munk + pot;
     assert!(munk > 0.0, "Munk is destabilising");
@@ -169,7 +169,7 @@ fn all_modes_are_neutrally_stable_at_zero_speed() {
     // Rigid-body part by hand from vehicles/skyship500.toml: m = 6,309 kg, z_g = 5.18 m,
     // I_yy,CV = 850,900 + m z_g^2 (parallel axes), M[u][q] = m z_g; M_A from the model.
     let (mass, zg) = (6309.0, 5.18);
-    let a = &m.added_mass;
+    let a = &m.added_mass();
     let ix = [0usize, 2, 4];
     let mut lon = nalgebra::Matrix3::from_fn(|r, c| a[(ix[r], ix[c])]);
     lon[(0, 0)] += mass;
@@ -346,7 +346,7 @@ fn b_matrix_signs_and_columns_follow_the_documented_conventions() {
     }
     assert_eq!(col(2), 0.0, "no aileron gains");
     let unit = nalgebra::Vector6::new(1.0, 0.0, 0.0, 0.0, 6.4, 0.0);
-    let acc = m.total_mass_inverse * unit;
+    let acc = m.total_mass_inverse() * unit;
     for (row, k) in [(0usize, 0usize), (1, 2), (2, 4), (4, 1), (5, 3), (6, 5)] {
         assert!(
             (b[(row, 3)] - acc[k]).abs() < 1e-6 * acc.abs().max(),

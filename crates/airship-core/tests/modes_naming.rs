@@ -149,7 +149,7 @@ fn item09_every_mode_carries_its_stability() {
             }
         }
         assert!(seen[0] > 0 && seen[1] > 0, "{seen:?}");
-        if m.spec.name.to_lowercase().contains("ellipsoid") {
+        if m.spec().name.to_lowercase().contains("ellipsoid") {
             assert!(seen[2] > 0, "the ellipsoid has unstable modes");
         }
     }

@@ -61,9 +61,9 @@ fn swept_tapered_planform_integrals_match_the_trapezoid_closed_forms() {
     // polynomial parts and converges fast on 1/s^2.
     let h = common::ellipsoid();
     let (cr, ct, b, sweep, le_r) = (3.0, 1.2, 1.8, 40.0_f64, 14.5);
-    let g = FinGeometry::new(&fin(90.0, le_r, cr, ct, b, sweep), &h.hull);
+    let g = FinGeometry::new(&fin(90.0, le_r, cr, ct, b, sweep), &h.hull());
     let r = g.s_root_m;
-    assert!((r - h.hull.radius(le_r + 0.5 * cr)).abs() < 1e-15);
+    assert!((r - h.hull().radius(le_r + 0.5 * cr)).abs() < 1e-15);
     let area = 0.5 * (cr + ct) * b;
     assert!((g.area_m2 - area).abs() < 1e-12);
     assert!((g.effective_aspect_ratio - 2.0 * b * b / area).abs() < 1e-12);
@@ -81,7 +81,7 @@ fn swept_tapered_planform_integrals_match_the_trapezoid_closed_forms() {
     let ix = 2.0
         * PI
         * simpson(r, r + b, 2000, |s| {
-            c(s) * (1.0 + r * r / (s * s)) * h.hull.x_of(le(s) + 0.25 * c(s))
+            c(s) * (1.0 + r * r / (s * s)) * h.hull().x_of(le(s) + 0.25 * c(s))
         });
     let is = 2.0 * PI * simpson(r, r + b, 2000, |s| c(s) * (1.0 + r * r / (s * s)) * s);
     assert!(
@@ -92,7 +92,7 @@ fn swept_tapered_planform_integrals_match_the_trapezoid_closed_forms() {
     assert!((g.int_s - is).abs() < 1e-9 * is, "I_s {} vs {is}", g.int_s);
     // alpha_F is taken at the mid-span quarter chord (Eq. 18).
     let sm = r + 0.5 * b;
-    let xq = h.hull.x_of(le(sm) + 0.25 * c(sm));
+    let xq = h.hull().x_of(le(sm) + 0.25 * c(sm));
     assert!((g.reference_point_m - Vector3::new(xq, sm, 0.0)).norm() < 1e-12);
     // Stations covered: the root LE to the root TE (the tip TE, 14.5 + 1.8 tan 40 + 1.2 = 17.21,
     // lies ahead of the root TE at 17.5).
@@ -122,21 +122,21 @@ fn chordwise_tables_give_their_lift_slope_and_centre_of_pressure() {
             x_over_c: xs.clone(),
             dcp_dalpha: dcp,
         };
-        let g = FinGeometry::new(&f, &h.hull);
+        let g = FinGeometry::new(&f, &h.hull());
         assert!(
             (g.section_lift_slope - slope).abs() < 1e-12,
             "{xs:?}: {}",
             g.section_lift_slope
         );
-        let want = h.hull.x_of(15.0 + xcp * 3.0);
+        let want = h.hull().x_of(15.0 + xcp * 3.0);
         assert!(
             (g.int_x / g.int_0 - want).abs() < 1e-12,
             "{xs:?}: {} vs {want}",
             g.int_x / g.int_0
         );
         // Reverse flow mirrors the loading: the centre of pressure moves to 1 - xcp.
-        let gr = FinGeometry::tail_leading(&f, &h.hull);
-        let want_r = h.hull.x_of(15.0 + (1.0 - xcp) * 3.0);
+        let gr = FinGeometry::tail_leading(&f, &h.hull());
+        let want_r = h.hull().x_of(15.0 + (1.0 - xcp) * 3.0);
         assert!((gr.int_x / gr.int_0 - want_r).abs() < 1e-12);
     }
 }
@@ -170,15 +170,15 @@ fn lift_slope_ratio_override_replaces_helmbold_everywhere() {
     let mut f = flapped(90.0, 1.0, 0.0, 0.0);
     f.lift_slope_ratio = Some(0.3);
     let over = with_fins(vec![f], |_| {});
-    assert_eq!(over.fins[0].aero.lift_slope_ratio, 0.3);
-    let helm = base.fins[0].aero.lift_slope_ratio;
+    assert_eq!(over.fins()[0].aero.lift_slope_ratio, 0.3);
+    let helm = base.fins()[0].aero.lift_slope_ratio;
     let a = air([10.0, 0.0, 0.7], [0.0; 3]);
     let fa = |m: &Model| {
-        let f = &m.fins[0];
+        let f = &m.fins()[0];
         f.aero.normal_force(&f.aero.flow(1.225, &a)).force.z
     };
     assert!((fa(&over) / fa(&base) - 0.3 / helm).abs() < 1e-12);
-    let cl = |m: &Model| m.fins[0].flap.as_ref().unwrap().cl_delta;
+    let cl = |m: &Model| m.fins()[0].flap.as_ref().unwrap().cl_delta;
     assert!((cl(&over) / cl(&base) - 0.3 / helm).abs() < 1e-12);
 }
 
@@ -254,7 +254,7 @@ fn aileron_gains_give_a_pure_rolling_moment() {
     let d = 6f64.to_radians();
     let a = surfaces(&m, 0.0, 0.0, d);
     let e = surfaces(&m, d, 0.0, 0.0);
-    let s_mid = m.fins[1].aero.geom.s_root_m + 1.0;
+    let s_mid = m.fins()[1].aero.geom.s_root_m + 1.0;
     let scale = a.moment.x.abs();
     assert!(
         a.moment.x < 0.0,
@@ -264,7 +264,7 @@ fn aileron_gains_give_a_pure_rolling_moment() {
     assert!(a.moment.y.abs() + a.moment.z.abs() < 1e-12 * scale);
     assert!((a.moment.x.abs() - s_mid * e.force.z.abs()).abs() < 1e-12 * scale);
     // Lower and upper fins carry no aileron gain: their flaps do not move.
-    let f0 = m.fins[0].flap.as_ref().unwrap();
+    let f0 = m.fins()[0].flap.as_ref().unwrap();
     assert_eq!(
         f0.deflection(&SurfaceCommands {
             aileron: d,
@@ -338,11 +338,11 @@ fn drag_area_and_crossflow_eta_overrides_are_used() {
     let q = 0.5 * 1.225 * 8.0 * 8.0;
     assert!((t.axial_drag_hull.force.x - q * 0.025 * 100.0).abs() < 1e-12 * q);
     assert!((t.axial_drag_fins.force.x - q * 0.006 * 50.0).abs() < 1e-12 * q);
-    assert_eq!(m.crossflow.eta, 0.5);
+    assert_eq!(m.crossflow().eta, 0.5);
     let a = air([10.0, 0.0, 2.0], [0.0; 3]);
-    let (_, v1) = m.crossflow.parts(1.225, &a);
-    let (_, v0) = base.crossflow.parts(1.225, &a);
-    assert!((v1.force.z / v0.force.z - 0.5 / base.crossflow.eta).abs() < 1e-12);
+    let (_, v1) = m.crossflow().parts(1.225, &a);
+    let (_, v0) = base.crossflow().parts(1.225, &a);
+    assert!((v1.force.z / v0.force.z - 0.5 / base.crossflow().eta).abs() < 1e-12);
 }
 
 #[test]
@@ -399,7 +399,7 @@ fn table_hull_area_slope_and_eps1_agree_with_the_profile() {
     // independent grid of 52 000 points (1 mm), to the code's grid resolution L/4000 = 13 mm.
     // Then eps0 = 0.378 L + 0.527 eps1 exactly.
     let m = common::skyship();
-    let h = &m.hull;
+    let h = &m.hull();
     let l = h.length_m;
     let mut smax = 0.0_f64;
     let mut worst = (0.0, f64::INFINITY);
@@ -418,7 +418,7 @@ fn table_hull_area_slope_and_eps1_agree_with_the_profile() {
         h.eps1_m,
         worst.0
     );
-    assert!((m.crossflow.eps0_m() - (0.378 * l + 0.527 * h.eps1_m)).abs() < 1e-12);
+    assert!((m.crossflow().eps0_m() - (0.378 * l + 0.527 * h.eps1_m)).abs() < 1e-12);
     // A table of an ellipse's exact offsets puts eps1 at the last interval: the ellipse's
     // slope -4 pi b^2 t / L is most negative at the tail.
     let xs: Vec<f64> = (0..=40).map(|i| i as f64 / 40.0).collect();
@@ -446,7 +446,7 @@ fn skyship_inertia_about_the_cv_by_hand() {
     // I_yy,CV = 850,900 + 6,309 x 5.18^2 = 1,020,186 kg m^2 (the 1.020e6), the same shift on
     // I_xx, none on I_zz (the offset is along z). Tolerance 1e-9 relative.
     let m = common::skyship();
-    let j = m.inertia_cv;
+    let j = m.inertia_cv();
     let shift = 6309.0 * 5.18 * 5.18;
     assert!((j[(1, 1)] - 1_020_186.0).abs() < 1.0, "{}", j[(1, 1)]);
     for (i, want) in [(0, 275201.0 + shift), (1, 850900.0 + shift), (2, 649699.0)] {
@@ -466,12 +466,12 @@ fn parallel_axis_theorem_moves_products_of_inertia_with_their_sign() {
     s.mass.cg_m = [1.0, 0.0, 2.0];
     let mk = 320.7;
     let m = Model::new(&s).unwrap();
-    let j = m.inertia_cv;
+    let j = m.inertia_cv();
     assert!((j[(0, 2)] + 2.0 * mk).abs() < 1e-9 && (j[(2, 0)] + 2.0 * mk).abs() < 1e-9);
     assert!((j[(0, 0)] - (801.75 + 4.0 * mk)).abs() < 1e-9);
     assert!((j[(1, 1)] - (6815.0 + 5.0 * mk)).abs() < 1e-9);
     assert!((j[(2, 2)] - (6815.0 + mk)).abs() < 1e-9);
-    let mm = m.mass_matrix;
+    let mm = m.mass_matrix();
     assert!((mm[(0, 4)] - mk * 2.0).abs() < 1e-9 && (mm[(2, 4)] + mk * 1.0).abs() < 1e-9);
     let mut s2 = s.clone();
     s2.mass.inertia_about = airship_core::vehicle::InertiaPoint::Cv;
@@ -480,5 +480,5 @@ fn parallel_axis_theorem_moves_products_of_inertia_with_their_sign() {
     s2.mass.inertia_kg_m2.izz = j[(2, 2)];
     s2.mass.inertia_kg_m2.ixz = 2.0 * mk;
     let m2 = Model::new(&s2).unwrap();
-    assert!((m2.inertia_cv - j).norm() < 1e-9);
+    assert!((m2.inertia_cv() - j).norm() < 1e-9);
 }

@@ -39,7 +39,7 @@ fn item10_cg_far_outside_the_hull_is_refused() {
     // Along the hull: the CG's station must lie within the hull's length.
     let cv = Model::new(&common::skyship_spec())
         .unwrap()
-        .hull
+        .hull()
         .cv_from_nose_m;
     for x in [cv + 0.1, cv - 52.1, 1e300, -1e300] {
         s.mass.cg_m = [x, 0.0, 5.18];

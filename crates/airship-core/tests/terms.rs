@@ -66,7 +66,7 @@ fn ellipsoid_hull_added_mass_is_k_times_displaced_air() {
     let rho = 1.225;
     let k = factors::lamb(4.0);
     let i_air = rho * v * (a * a + b * b) / 5.0;
-    let d = m.added_mass_hull.diagonal();
+    let d = m.added_mass_hull().diagonal();
     let want = [
         k.k1 * rho * v,
         k.k2 * rho * v,
@@ -86,8 +86,8 @@ fn ellipsoid_hull_added_mass_is_k_times_displaced_air() {
         );
     }
     // No fins, so the total is the hull's, and it has no off-diagonal terms.
-    assert_eq!(m.added_mass, m.added_mass_hull);
-    assert!((m.added_mass - Matrix6::from_diagonal(&d)).norm() == 0.0);
+    assert_eq!(m.added_mass(), m.added_mass_hull());
+    assert!((m.added_mass() - Matrix6::from_diagonal(&d)).norm() == 0.0);
 }
 
 #[test]
@@ -98,8 +98,8 @@ fn lotte_hull_added_mass_matches_table_1_to_its_printed_precision() {
     // of 114 allows only 0.44 %, and our Lotte offsets are estimated). A 3 % error in V or in a Lamb
     // factor, which 5 % let through, fails the m22 bound.
     let m = common::lotte();
-    let m11 = m.added_mass_hull[(0, 0)];
-    let m22 = m.added_mass_hull[(1, 1)];
+    let m11 = m.added_mass_hull()[(0, 0)];
+    let m22 = m.added_mass_hull()[(1, 1)];
     assert!((m11 - 11.0).abs() < 0.5, "m11 = {m11}");
     assert!((m22 - 114.0).abs() / 114.0 < 0.01, "m22 = {m22}");
 }
@@ -140,13 +140,13 @@ fn cruciform_fin_added_mass_matches_eq9_strip_integral() {
     // m35 = -m22 xbar, m55 = eta rho pi (b - R^2/b)^2 int x^2 dx, m44 = eta 2 k44 rho b^4 / pi c.
     let m = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], Some(1.0));
     let rho = 1.225;
-    let r = m.fins[0].aero.geom.s_root_m;
+    let r = m.fins()[0].aero.geom.s_root_m;
     let b = r + 2.0;
     let sec = rho * PI * (b - r * r / b).powi(2);
-    let (x1, x2) = (m.hull.x_of(18.0), m.hull.x_of(15.0));
+    let (x1, x2) = (m.hull().x_of(18.0), m.hull().x_of(15.0));
     let int_x = 0.5 * (x2 * x2 - x1 * x1);
     let int_x2 = (x2.powi(3) - x1.powi(3)) / 3.0;
-    let f = &m.added_mass_fins;
+    let f = &m.added_mass_fins();
     let tol = 1e-9;
     assert!((f[(1, 1)] - sec * 3.0).abs() / (sec * 3.0) < tol);
     assert!((f[(2, 2)] - sec * 3.0).abs() / (sec * 3.0) < tol);
@@ -170,29 +170,29 @@ fn x_tail_has_the_same_transverse_added_mass_as_plus_tail() {
     let p = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
     let x = finned_ellipsoid([45.0, 135.0, 225.0, 315.0], None);
     for i in [1, 2, 4, 5] {
-        let (a, b) = (p.added_mass_fins[(i, i)], x.added_mass_fins[(i, i)]);
+        let (a, b) = (p.added_mass_fins()[(i, i)], x.added_mass_fins()[(i, i)]);
         assert!((a - b).abs() < 1e-9 * a, "m{}{}: {a} vs {b}", i + 1, i + 1);
     }
-    assert!(x.added_mass_fins[(1, 2)].abs() < 1e-9 * x.added_mass_fins[(1, 1)]);
+    assert!(x.added_mass_fins()[(1, 2)].abs() < 1e-9 * x.added_mass_fins()[(1, 1)]);
 }
 
 #[test]
 fn added_mass_matrices_are_symmetric_positive_definite() {
     for m in [common::skyship(), common::lotte(), common::ellipsoid()] {
-        let a = m.added_mass;
+        let a = m.added_mass();
         assert!(
             (a - a.transpose()).norm() < 1e-9 * a.norm(),
             "{} not symmetric",
-            m.spec.name
+            m.spec().name
         );
         // m44 of a bare hull is 0 (Eq. 8): check M + M_A (what the EOM inverts) is PD, and M_A is PSD.
         let ev = a.symmetric_eigen().eigenvalues;
-        assert!(ev.min() >= -1e-9 * a.norm(), "{}: {ev}", m.spec.name);
-        let t = (m.mass_matrix + a).symmetric_eigen().eigenvalues;
+        assert!(ev.min() >= -1e-9 * a.norm(), "{}: {ev}", m.spec().name);
+        let t = (m.mass_matrix() + a).symmetric_eigen().eigenvalues;
         assert!(t.min() > 0.0);
     }
     // With fins, M_A itself is positive definite except for the axial-roll directions being covered.
-    let s = common::skyship().added_mass;
+    let s = *common::skyship().added_mass();
     assert!(s.symmetric_eigen().eigenvalues.min() > 0.0);
 }
 
@@ -237,7 +237,7 @@ fn fin_pair_on_a_vanishing_hull_has_the_thin_plate_added_mass() {
             (chord, span)
         };
         let expected = rho * c_a * PI / 4.0 * short * short * long;
-        let got = m.added_mass_fins[(1, 1)];
+        let got = m.added_mass_fins()[(1, 1)];
         assert!(
             (got - expected).abs() / expected < 0.01,
             "B/c = {b_over_c}: m22 = {got}, thin plate {expected}"
@@ -261,11 +261,11 @@ fn fin_added_mass_efficiency_follows_the_strip_basis() {
 #[test]
 fn munk_moment_sign_magnitude_and_axial_limit() {
     let m = common::skyship();
-    let b = Blocks::of(&m.added_mass);
+    let b = Blocks::of(&m.added_mass());
     let (m11, m33, m22) = (
-        m.added_mass[(0, 0)],
-        m.added_mass[(2, 2)],
-        m.added_mass[(1, 1)],
+        m.added_mass()[(0, 0)],
+        m.added_mass()[(2, 2)],
+        m.added_mass()[(1, 1)],
     );
     let (u, w, v) = (20.0, 1.5, -1.0);
     // Pitch plane: M_y = (m33 - m11) u w, nose-up for w > 0 (destabilising).
@@ -293,7 +293,7 @@ fn added_mass_coupling_matches_the_component_form_of_kirchhoffs_equations() {
     // Y = -m11 u r is the fluid's share of the centripetal force in a turn; M is the Munk moment.
     // Tolerance 1e-12 relative: the same products summed in another order.
     let m = common::ellipsoid();
-    let d = m.added_mass.diagonal();
+    let d = m.added_mass().diagonal();
     let (m11, m22, m33, m44, m55, m66) = (d[0], d[1], d[2], d[3], d[4], d[5]);
     for (v, w) in [
         ([12.0, -2.0, 3.0], [0.05, -0.1, 0.2]),
@@ -301,7 +301,7 @@ fn added_mass_coupling_matches_the_component_form_of_kirchhoffs_equations() {
         ([0.0, 0.0, 2.0], [0.1, 0.0, -0.2]),
     ] {
         let a = air(v, w);
-        let t = added_mass::coupling(&Blocks::of(&m.added_mass), &a);
+        let t = added_mass::coupling(&Blocks::of(&m.added_mass()), &a);
         let ([u, v, w], [p, q, r]) = (v, w);
         let want = [
             m22 * v * r - m33 * w * q,
@@ -331,7 +331,7 @@ fn crossflow_grows_like_sin_squared_at_large_angle() {
     let m = common::skyship();
     let v = 10.0;
     let at = |g: f64| {
-        m.crossflow
+        m.crossflow()
             .parts(1.225, &air([v * g.cos(), 0.0, v * g.sin()], [0.0; 3]))
     };
     let (_, ref90) = at(PI / 2.0);
@@ -354,15 +354,17 @@ fn crossflow_grows_like_sin_squared_at_large_angle() {
 #[test]
 fn crossflow_is_finite_and_continuous_at_zero_crossflow_and_zero_speed() {
     let m = common::skyship();
-    let zero = m.crossflow.eval(1.225, &air([0.0; 3], [0.0; 3]));
+    let zero = m.crossflow().eval(1.225, &air([0.0; 3], [0.0; 3]));
     assert!(zero.is_finite() && zero.force.norm() == 0.0);
-    let axial = m.crossflow.eval(1.225, &air([25.0, 0.0, 0.0], [0.0; 3]));
+    let axial = m.crossflow().eval(1.225, &air([25.0, 0.0, 0.0], [0.0; 3]));
     assert!(axial.is_finite() && axial.force.norm() == 0.0);
     // Approaching zero crossflow the force goes to zero (no 0/0 jump).
-    let tiny = m.crossflow.eval(1.225, &air([25.0, 1e-9, 1e-9], [0.0; 3]));
+    let tiny = m
+        .crossflow()
+        .eval(1.225, &air([25.0, 1e-9, 1e-9], [0.0; 3]));
     assert!(tiny.force.norm() < 1e-3);
     // Hover, pure heave: only the viscous part, finite.
-    let heave = m.crossflow.eval(1.225, &air([0.0, 0.0, 2.0], [0.0; 3]));
+    let heave = m.crossflow().eval(1.225, &air([0.0, 0.0, 2.0], [0.0; 3]));
     assert!(heave.is_finite() && heave.force.z < 0.0);
 }
 
@@ -370,8 +372,8 @@ fn crossflow_is_finite_and_continuous_at_zero_crossflow_and_zero_speed() {
 fn crossflow_eps0_rule() {
     // eps0 = 0.378 L + 0.527 eps1 (Eq. 11); ellipsoid: dS/deps is most negative at the tail, eps1 = L.
     let m = common::ellipsoid();
-    assert!((m.crossflow.eps0_m() - 0.905 * 20.0).abs() < 1e-9);
-    assert!((m.crossflow.eta - factors::crossflow_eta(4.0)).abs() < 1e-15);
+    assert!((m.crossflow().eps0_m() - 0.905 * 20.0).abs() < 1e-9);
+    assert!((m.crossflow().eta - factors::crossflow_eta(4.0)).abs() < 1e-15);
 }
 
 // ---------------------------------------------------------------- Fin normal force, Eqs. (16)-(20)
@@ -381,7 +383,7 @@ fn rectangular_fin_planform_integral_has_closed_form() {
     // Flat plate (C_l_alpha = 2 pi), rectangular fin of chord c from s = R to b:
     // int int dCp/dalpha (1 + R^2/s^2) = 2 pi c (b - R^2/b).
     let h = common::ellipsoid();
-    let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), &h.hull);
+    let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), &h.hull());
     let (r, b) = (g.s_root_m, g.s_tip_m);
     let want = 2.0 * PI * 3.0 * (b - r * r / b);
     assert!(
@@ -391,12 +393,12 @@ fn rectangular_fin_planform_integral_has_closed_form() {
     );
     assert!((g.section_lift_slope - 2.0 * PI).abs() < 1e-12);
     // The flat plate's centre of pressure is at the quarter chord: int x / int 0 = x(c/4).
-    let xqc = h.hull.x_of(15.0 + 0.75);
+    let xqc = h.hull().x_of(15.0 + 0.75);
     assert!((g.int_x / g.int_0 - xqc).abs() < 1e-9);
 }
 
 fn fins_only(m: &Model, a: AirMotion) -> airship_core::Wrench {
-    m.fins.iter().fold(airship_core::Wrench::ZERO, |acc, f| {
+    m.fins().iter().fold(airship_core::Wrench::ZERO, |acc, f| {
         acc + f.aero.normal_force(&f.aero.flow(1.225, &a))
     })
 }
@@ -423,7 +425,7 @@ fn fins_alone_are_statically_stable_and_damp_rates() {
 #[test]
 fn fin_force_saturates_at_stall() {
     let m = common::plus_tail_skyship();
-    let f = &m.fins[1]; // starboard
+    let f = &m.fins()[1]; // starboard
     let at = |deg: f64| {
         let a = deg.to_radians();
         f.aero.normal_force(
@@ -493,14 +495,14 @@ fn fin_downwash_adds_to_the_fin_normal_force() {
     let m = common::skyship();
     let a = air([20.0, 0.0, 1.0], [0.0; 3]);
     let (mut fin, mut hull) = (0.0, 0.0);
-    for f in &m.fins {
+    for f in m.fins() {
         let flow = f.aero.flow(1.225, &a);
         fin += f.aero.normal_force(&flow).force.z;
         hull += f.downwash.eval(&f.aero, &flow).force.z;
     }
     assert!(fin < 0.0 && hull < 0.0 && hull.abs() < fin.abs());
     let a0 = air([20.0, 0.0, 0.0], [0.0; 3]);
-    for f in &m.fins {
+    for f in m.fins() {
         assert_eq!(
             f.downwash
                 .eval(&f.aero, &f.aero.flow(1.225, &a0))
@@ -590,7 +592,7 @@ fn flap_lift_is_eq24() {
     //   and 1.5: 1.207, 1.173; 1.090, 1.074).
     // Tolerance 1e-9 relative: the same arithmetic in another order.
     let m = common::plus_tail_skyship();
-    let f = &m.fins[1];
+    let f = &m.fins()[1];
     let flap = f.flap.as_ref().unwrap();
     let flow = f.aero.flow(1.225, &air([10.0, 0.0, 0.0], [0.0; 3]));
     let d = 5.0_f64.to_radians();
@@ -668,7 +670,7 @@ fn flap_centre_of_pressure_and_drag_factor() {
     // with S_f/S_FA = c_f/c, as the force -rho |V| u S Delta C_D / 2. Skyship fin as a + tail
     // starboard fin (e_s = +y): root LE 34.64 m, LE sweep 35 deg, span 4.25, chords 8 and 5 m.
     let m = common::plus_tail_skyship();
-    let f = &m.fins[1];
+    let f = &m.fins()[1];
     let flap = f.flap.as_ref().unwrap();
     let s_root = f.aero.geom.s_root_m;
     let s_mid = s_root + 0.5 * 4.25;
@@ -677,7 +679,7 @@ fn flap_centre_of_pressure_and_drag_factor() {
     let th = (2.0_f64 * 0.4 - 1.0).acos();
     let dcm_dcl = -(2.0 * th.sin() - (2.0 * th).sin()) / 4.0 / (2.0 * (PI - th + th.sin()));
     let station = le + (0.25 - dcm_dcl) * chord;
-    let x = m.hull.cv_from_nose_m - station;
+    let x = m.hull().cv_from_nose_m - station;
     let cp = flap.center_of_pressure_m;
     assert!(
         (cp.x - x).abs() < 1e-12 && (cp.y - s_mid).abs() < 1e-12 && cp.z.abs() < 1e-12,
@@ -707,7 +709,7 @@ fn flap_centre_of_pressure_and_drag_factor() {
 
 fn neutral_skyship() -> Model {
     let mut s = common::skyship_spec();
-    let v = Model::new(&s).unwrap().hull.volume_m3;
+    let v = Model::new(&s).unwrap().hull().volume_m3;
     s.mass.total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).unwrap()
 }
@@ -903,7 +905,7 @@ fn cached_and_direct_derivatives_are_bit_identical() {
 #[test]
 fn fin_incidence_is_atan2_clamped_at_stall() {
     let m = common::skyship();
-    let f = &m.fins[2];
+    let f = &m.fins()[2];
     for (u, w, v) in [
         (10.0, 1.0, 0.5),
         (-3.0, 0.2, -2.0),
@@ -924,77 +926,6 @@ fn fin_incidence_is_atan2_clamped_at_stall() {
             flow.alpha
         );
     }
-}
-
-#[test]
-fn symmetric_vehicles_have_exactly_decoupled_mass_matrices() {
-    // A vehicle symmetric about its x-z plane cannot couple longitudinal (u, w, q) and lateral
-    // (v, p, r) accelerations. With fin normals exact at right angles the zeros are exact, and the
-    // derivative path applies M + M_A and its inverse as two 3x3 blocks.
-    use airship_core::model::SplitMatrix6;
-    for m in [common::skyship(), common::lotte(), common::ellipsoid()] {
-        assert!(m.total_mass.is_split(), "{}", m.spec.name);
-        assert!(m.total_mass_inverse_op.is_split(), "{}", m.spec.name);
-    }
-    // The split product equals the full one; an asymmetric matrix is not split.
-    let m = common::skyship();
-    let x = nalgebra::Vector6::new(1.0, -2.0, 3.0, -0.5, 0.25, 0.7);
-    let full = m.total_mass_inverse * x;
-    assert!((m.total_mass_inverse_op.apply(&x) - full).norm() <= 1e-15 * full.norm());
-    let mut a = m.total_mass.full;
-    a[(0, 1)] = 1.0;
-    let op = SplitMatrix6::new(a);
-    assert!(!op.is_split());
-    assert_eq!(op.apply(&x), a * x);
-    // A CG off the plane of symmetry couples them.
-    let mut spec = common::skyship_spec();
-    spec.mass.cg_m[1] = 0.3;
-    assert!(!Model::new(&spec).unwrap().total_mass.is_split());
-}
-
-#[test]
-fn batched_fin_flows_match_the_per_fin_flow() {
-    // The derivative path computes the fins' flows four at a time (packed SSE2 on x86-64). They must
-    // equal FinAero::flow: u, v_n and q0 to rounding of the regrouped dot product, alpha to a few
-    // ulps (the clamp acts on the tangent, not the angle), over forward, reverse, hover, stalled and
-    // zero-incidence flows (speed with them); and the packed lanes must equal the scalar reference bit for bit.
-    let m = common::skyship();
-    let batch = m.fin_batches[0]
-        .as_ref()
-        .expect("Skyship fins stall at 25 deg: batched");
-    assert_eq!(batch.len, 4);
-    let cases = [
-        ([12.0, 0.4, -0.3], [0.01, -0.02, 0.03]),
-        ([-4.0, 1.5, 2.0], [0.0, 0.05, -0.1]),
-        ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
-        ([0.0, 0.0, 0.5], [0.0, 0.0, 0.0]),
-        ([3.0, -9.0, 12.0], [0.2, -0.3, 0.1]),
-        ([25.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
-        ([1e-12, 1e-14, -1e-13], [1e-15, 0.0, 0.0]),
-    ];
-    for (v, w) in cases {
-        let a = air(v, w);
-        let flows = batch.flows(1.225, &a);
-        for (i, fin) in m.fins.iter().enumerate() {
-            let want = fin.aero.flow(1.225, &a);
-            let got = flows[i];
-            let tol = 1e-15 * (1.0 + want.u.abs() + want.v_n.abs());
-            assert!((got.u - want.u).abs() <= tol && (got.v_n - want.v_n).abs() <= tol);
-            assert!((got.q0 - want.q0).abs() <= 1e-14 * (1.0 + want.q0));
-            assert!((got.speed - want.speed).abs() <= 1e-15 * (1.0 + want.speed));
-            assert!((got.speed * got.speed * 0.5 * 1.225 - got.q0).abs() <= 1e-13 * (1.0 + got.q0));
-            assert!(
-                (got.alpha - want.alpha).abs() <= 4.0 * f64::EPSILON,
-                "{v:?} {w:?} fin {i}"
-            );
-        }
-        #[cfg(target_arch = "x86_64")]
-        assert_eq!(batch.lanes_sse2(&a), batch.lanes_scalar(&a));
-    }
-    // A fin that stalls above 33 deg keeps its batch on the per-fin path.
-    let mut spec = common::skyship_spec();
-    spec.fins[1].stall_angle_deg = 40.0;
-    assert!(Model::new(&spec).unwrap().fin_batches[0].is_none());
 }
 
 // ---------------------------------------------------------------- Reverse flow (u < 0)
@@ -1078,10 +1009,10 @@ fn reverse_flow_on_a_fore_aft_symmetric_hull_gives_mirrored_forces() {
         let a = deg.to_radians();
         let b = (180.0 - deg).to_radians();
         let fa = m
-            .crossflow
+            .crossflow()
             .eval(1.225, &air([10.0 * a.cos(), 0.0, 10.0 * a.sin()], [0.0; 3]));
         let fb = m
-            .crossflow
+            .crossflow()
             .eval(1.225, &air([10.0 * b.cos(), 0.0, 10.0 * b.sin()], [0.0; 3]));
         assert!(
             fa.force.z < 0.0 && fb.force.z < 0.0,
@@ -1126,9 +1057,9 @@ fn bare_hull_aero_does_not_leak_fin_added_mass() {
         }
         let a = 5.0_f64.to_radians();
         let (u, w) = (12.86 * a.cos(), 12.86 * a.sin());
-        let ma = &bare.added_mass_hull;
+        let ma = &bare.added_mass_hull();
         let munk = (ma[(2, 2)] - ma[(0, 0)]) * u * w;
-        let cf = bare.crossflow.eval(1.225, &air([u, 0.0, w], [0.0; 3]));
+        let cf = bare.crossflow().eval(1.225, &air([u, 0.0, w], [0.0; 3]));
         let q = 0.5 * 1.225 * 12.86 * 12.86;
         let want =
             (munk + cf.moment.y) / (q * bare.reference_area_m2() * bare.reference_length_m());
@@ -1150,13 +1081,13 @@ fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
     s.aerodynamics.fin_added_mass_coupling =
         airship_core::vehicle::FinAddedMassCoupling::MassMatrixOnly;
     let alt = Model::new(&s).unwrap();
-    assert_eq!(paper.total_mass_inverse, alt.total_mass_inverse);
-    assert_eq!(paper.coupling_added_mass, paper.added_mass);
-    assert_eq!(alt.coupling_added_mass, alt.added_mass_hull);
+    assert_eq!(paper.total_mass_inverse(), alt.total_mass_inverse());
+    assert_eq!(paper.coupling_added_mass(), paper.added_mass());
+    assert_eq!(alt.coupling_added_mass(), alt.added_mass_hull());
     let a = air([12.0, -1.0, 1.5], [0.01, -0.02, 0.03]);
-    let cp = added_mass::coupling(&paper.coupling_blocks, &a);
-    let ca = added_mass::coupling(&alt.coupling_blocks, &a);
-    let cf = added_mass::coupling(&Blocks::of(&paper.added_mass_fins), &a);
+    let cp = added_mass::coupling(&added_mass::Blocks::of(paper.coupling_added_mass()), &a);
+    let ca = added_mass::coupling(&added_mass::Blocks::of(alt.coupling_added_mass()), &a);
+    let cf = added_mass::coupling(&Blocks::of(&paper.added_mass_fins()), &a);
     let d = cp - ca - cf;
     assert!(d.force.norm() + d.moment.norm() < 1e-9 * (cp.force.norm() + cp.moment.norm()));
     // Through the whole evaluation (summed and itemised paths): the same difference.
@@ -1169,10 +1100,10 @@ fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
         paper.total_wrench(&st, &Inputs::default()) - alt.total_wrench(&st, &Inputs::default());
     assert!((dw.moment - cf.moment).norm() < 1e-9 * cf.moment.norm());
     let steady = added_mass::coupling(
-        &Blocks::of(&paper.added_mass_fins),
+        &Blocks::of(&paper.added_mass_fins()),
         &air([12.0, 0.0, 1.5], [0.0; 3]),
     );
-    let f = &paper.added_mass_fins;
+    let f = &paper.added_mass_fins();
     assert!(
         (steady.moment.y - (f[(2, 2)] - f[(0, 0)]) * 12.0 * 1.5).abs()
             < 1e-9 * steady.moment.y.abs()
@@ -1209,13 +1140,13 @@ fn hull_crossflow_side_force_and_yaw_moment_match_the_ellipsoid_closed_form() {
     let (rho, u) = (1.225, 10.0);
     let k = factors::lamb(4.0);
     let (bb, bx, aa, ax) = ellipsoid_crossflow_integrals(10.0, 2.5);
-    let x0 = m.crossflow.forward.x0_m;
+    let x0 = m.crossflow().forward.x0_m;
     assert!((x0 + 8.1).abs() < 1e-12);
     for (v, r) in [(1.5, 0.0), (-2.0, 0.0), (0.0, 0.05), (0.8, -0.1)] {
-        let t = m.crossflow.eval(rho, &air([u, v, 0.0], [0.0, 0.0, r]));
+        let t = m.crossflow().eval(rho, &air([u, v, 0.0], [0.0, 0.0, r]));
         let vv: f64 = v + r * x0;
         let c = vv.abs();
-        let visc = 0.5 * rho * c * m.crossflow.eta * 1.2;
+        let visc = 0.5 * rho * c * m.crossflow().eta * 1.2;
         let fy = -(-rho * u * (k.k2 - k.k1) * bb + visc * aa) * vv;
         let mz = -(-rho * u * (k.k2 - k.k1) * bx + visc * ax) * vv;
         assert!(
@@ -1243,7 +1174,7 @@ fn fin_downwash_on_the_hull_is_eq21_integrated_directly() {
     // fin's own force and its moment M_y = int x dF_z, nose-down for w > 0 like the fin's.
     // Tolerance 1e-4 relative: the O(h^2) difference and trapezoid errors (h = 1 mm).
     let m = finned_ellipsoid([0.0, 90.0, 180.0, 270.0], None);
-    let f = &m.fins[1];
+    let f = &m.fins()[1];
     let flow = f.aero.flow(1.225, &air([20.0, 0.0, 1.0], [0.0; 3]));
     let got = f.downwash.eval(&f.aero, &flow);
     let own = f.aero.normal_force(&flow);
@@ -1254,8 +1185,8 @@ fn fin_downwash_on_the_hull_is_eq21_integrated_directly() {
     for i in 1..n {
         let e = i as f64 * h;
         let dg = (g(e + h) - g(e - h)) / (2.0 * h);
-        j0 += h * m.hull.area(e) * dg;
-        j1 += h * m.hull.area(e) * m.hull.x_of(e) * dg;
+        j0 += h * m.hull().area(e) * dg;
+        j1 += h * m.hull().area(e) * m.hull().x_of(e) * dg;
     }
     // Force along the lift direction (-n sign(alpha)): F = -rho V^2 kappa alpha J0 n.
     let scale = -1.225 * flow.speed * flow.speed * f.aero.lift_slope_ratio * flow.alpha;
@@ -1305,7 +1236,7 @@ fn k44_and_the_roll_added_inertia_of_flat_fins() {
             .collect();
         s.aerodynamics.fin_added_mass_efficiency = Some(1.0);
         let m = Model::new(&s).unwrap();
-        (m.added_mass_fins[(3, 3)], m.fins[0].aero.geom.s_tip_m)
+        (m.added_mass_fins()[(3, 3)], m.fins()[0].aero.geom.s_tip_m)
     };
     let (m44, b) = roll_of(&[0.0, 90.0, 180.0, 270.0]);
     let want = 2.0 / PI * rho * b.powi(4) * c;

@@ -97,7 +97,7 @@ fn thrusterless_vehicles_trim_level_with_a_named_axial_aid_equal_to_their_drag()
     // (0.5 x 1.225 x 0.025 x 261.80^(2/3) x 100 = 62.7 N).
     let e = common::ellipsoid();
     let (r, _) = trim::level_with_fallback(&e, 10.0, None).unwrap();
-    let drag = 0.5 * 1.225 * 0.025 * e.hull.volume_m3.powf(2.0 / 3.0) * 100.0;
+    let drag = 0.5 * 1.225 * 0.025 * e.hull().volume_m3.powf(2.0 / 3.0) * 100.0;
     assert!(
         (r.inputs.external.force.x - drag).abs() < 1e-6 * drag,
         "{:?}",
@@ -193,8 +193,8 @@ fn released_from_a_small_roll_at_rest_the_ship_swings_at_the_pendulum_period() {
     // successive upward zero crossings of phi over 3 periods; 0.5 %: the crossings are interpolated
     // linearly between 0.01 s steps and the 1 deg amplitude leaves a sin(phi)/phi error of 5e-5.
     let m = common::ellipsoid();
-    let i_eff = 1.0 / m.total_mass_inverse[(3, 3)];
-    let t_closed = 2.0 * PI * (i_eff / (m.mass_kg * m.g * m.cg_m.z)).sqrt();
+    let i_eff = 1.0 / m.total_mass_inverse()[(3, 3)];
+    let t_closed = 2.0 * PI * (i_eff / (m.mass_kg() * m.gravity_m_s2() * m.cg_m().z)).sqrt();
     let s0 = State {
         attitude: UnitQuaternion::from_euler_angles(1f64.to_radians(), 0.0, 0.0),
         ..State::rest()
@@ -226,8 +226,8 @@ fn a_torque_free_axisymmetric_body_in_vacuum_precesses_at_the_closed_form_rate()
     s.environment.gravity_m_s2 = 0.0;
     s.mass.cg_m = [0.0; 3];
     let m = Model::new(&s).unwrap();
-    let (ixx, i) = (m.inertia_cv[(0, 0)], m.inertia_cv[(1, 1)]);
-    assert_eq!(i, m.inertia_cv[(2, 2)]);
+    let (ixx, i) = (m.inertia_cv()[(0, 0)], m.inertia_cv()[(1, 1)]);
+    assert_eq!(i, m.inertia_cv()[(2, 2)]);
     let (p, q0, r0) = (0.5, 0.1, -0.05);
     let s0 = State {
         omega_rad_s: Vector3::new(p, q0, r0),

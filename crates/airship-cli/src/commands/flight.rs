@@ -360,7 +360,7 @@ pub fn turn_report(
     if trim::control_limit(m, TrimVar::Rudder) == 0.0 {
         return Err(Failure::Input(format!(
             "no flap of {} responds to the rudder (no fin has a flap with a rudder gain): there is no rudder to sweep",
-            m.spec.name
+            m.spec().name
         )));
     }
     let pts = turn_sweep(m, speed, rudders_deg);
@@ -749,7 +749,7 @@ pub fn simulate_cmd(
             output::out(&format!(
                 "scenario {} ({}): {}: steady-turn sweep of {} rudder angles\n",
                 sc.spec.name,
-                m.spec.name,
+                m.spec().name,
                 sc.spec.description,
                 rudders.len()
             ));
@@ -856,7 +856,7 @@ pub fn simulate_cmd(
         ),
     };
     let v = json!({
-        "scenario": sc.spec.name, "vehicle": m.spec.name, "duration_s": sc.duration_s,
+        "scenario": sc.spec.name, "vehicle": m.spec().name, "duration_s": sc.duration_s,
         "start": from,
         "trim_thrust_n": base.thrust_n, "trim_elevator_deg": base.elevator_rad.to_degrees(),
         "steps": stats.steps, "rejected_steps": stats.rejected, "derivative_evaluations": stats.derivative_evaluations,
@@ -872,7 +872,7 @@ pub fn simulate_cmd(
     emit(opts.json, &v, || {
         let mut s = format!(
             "scenario {} ({}): {}\n{} s simulated in {wall:.3} s, {} steps ({} rejected), {} derivative evaluations; {from}: thrust {:.1} N, elevator {:.3} deg\n",
-            sc.spec.name, m.spec.name, sc.spec.description, sc.duration_s, stats.steps, stats.rejected,
+            sc.spec.name, m.spec().name, sc.spec.description, sc.duration_s, stats.steps, stats.rejected,
             stats.derivative_evaluations, base.thrust_n, base.elevator_rad.to_degrees()
         );
         if files.is_empty() {
@@ -1011,7 +1011,7 @@ fn response_figure(sc: &Scenario, m: &Model, rows: &[[f64; 11]]) -> Figure {
         None => String::new(),
     };
     Figure {
-        title: format!("{} — {}{from}", sc.spec.name, m.spec.name),
+        title: format!("{} — {}{from}", sc.spec.name, m.spec().name),
         xlabel: "time (s)".into(),
         panels: [
             panel(

@@ -221,7 +221,7 @@ pub fn modes_cmd(
         None => Vec::new(),
     };
     let v = json!({
-        "vehicle": m.spec.name,
+        "vehicle": m.spec().name,
         "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
         "speeds": r.iter().map(|s| json!({
             "speed_m_s": s.speed_m_s,
@@ -236,7 +236,7 @@ pub fn modes_cmd(
     emit(as_json, &v, || {
         let mut s = format!(
             "Modes of {} (eigenvalue, natural frequency, damping ratio, stability)\n",
-            m.spec.name
+            m.spec().name
         );
         for sp in &r {
             s += &format!(
@@ -437,7 +437,7 @@ fn mode_figures(m: &Model, r: &[SpeedModes]) -> Vec<(&'static str, Figure)> {
             Figure {
                 title: format!(
                     "{} {} modes vs speed, {range} (form of Li & Nahon Fig. {fig})",
-                    m.spec.name,
+                    m.spec().name,
                     block.name()
                 ),
                 xlabel: "speed (m/s)".into(),
@@ -486,7 +486,7 @@ fn mode_figures(m: &Model, r: &[SpeedModes]) -> Vec<(&'static str, Figure)> {
         Figure {
             title: format!(
                 "{} root locus, {range} (one marker per speed and eigenvalue, coloured by mode family)",
-                m.spec.name
+                m.spec().name
             ),
             xlabel: "Re(lambda) (1/s)".into(),
             panels: locus,
@@ -628,7 +628,7 @@ pub fn bode_cmd(
             let fig = Figure {
                 title: format!(
                     "{} {output}/{input} frequency response at {} (form of Li & Nahon Figs. 17-18)",
-                    m.spec.name,
+                    m.spec().name,
                     speed_arg.label()
                 ),
                 xlabel: "frequency (rad/s)".into(),

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 
 pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), InputError> {
     let fins: Vec<Value> = m
-        .fins
+        .fins()
         .iter()
         .map(|f| {
             let g = &f.aero.geom;
@@ -34,43 +34,43 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         })
         .collect();
     let thrusters: Vec<Value> = m
-        .thrusters
+        .thrusters()
         .iter()
         .map(|t| json!({"name": t.name, "position_m": t.position_m.as_slice(), "max_thrust_n": t.max_thrust_n,
             "share": t.share, "vector_min_deg": t.vector_min_rad.to_degrees(), "vector_max_deg": t.vector_max_rad.to_degrees()}))
         .collect();
-    let j = m.inertia_cv;
+    let j = m.inertia_cv();
     let v = json!({
         "name": spec.name,
         "description": spec.description,
         "hull": {
-            "length_m": m.hull.length_m,
-            "max_diameter_m": m.hull.max_diameter_m,
-            "fineness_ratio": m.hull.fineness(),
-            "volume_m3": m.hull.volume_m3,
-            "cv_from_nose_m": m.hull.cv_from_nose_m,
-            "eps1_m": m.hull.eps1_m,
-            "eps0_m": m.crossflow.eps0_m(),
-            "lamb_k1": m.lamb.k1, "lamb_k2": m.lamb.k2, "lamb_k_prime": m.lamb.k_prime,
+            "length_m": m.hull().length_m,
+            "max_diameter_m": m.hull().max_diameter_m,
+            "fineness_ratio": m.hull().fineness(),
+            "volume_m3": m.hull().volume_m3,
+            "cv_from_nose_m": m.hull().cv_from_nose_m,
+            "eps1_m": m.hull().eps1_m,
+            "eps0_m": m.crossflow().eps0_m(),
+            "lamb_k1": m.lamb().k1, "lamb_k2": m.lamb().k2, "lamb_k_prime": m.lamb().k_prime,
         },
         "mass": {
-            "total_kg": m.mass_kg,
-            "cg_m": m.cg_m.as_slice(),
+            "total_kg": m.mass_kg(),
+            "cg_m": m.cg_m().as_slice(),
             "inertia_about_cv_kg_m2": (0..3).map(|r| (0..3).map(|c| j[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
             "displaced_air_kg": m.displaced_air_kg(),
-            "static_heaviness_kg": m.mass_kg - m.displaced_air_kg(),
+            "static_heaviness_kg": m.mass_kg() - m.displaced_air_kg(),
         },
         "aerodynamics": {
-            "hull_axial_cd_area_m2": m.hull_axial_cd_area_m2,
-            "crossflow_eta": m.crossflow.eta,
-            "crossflow_drag_coefficient": m.crossflow.cdc,
+            "hull_axial_cd_area_m2": m.hull_axial_cd_area_m2(),
+            "crossflow_eta": m.crossflow().eta,
+            "crossflow_drag_coefficient": m.crossflow().cdc,
             "reference_area_m2": m.reference_area_m2(),
             "reference_length_m": m.reference_length_m(),
         },
         "environment": {
-            "air_density_kg_m3": m.rho,
-            "gravity_m_s2": m.g,
-            "wind_ned_m_s": m.wind_ned.as_slice(),
+            "air_density_kg_m3": m.air_density_kg_m3(),
+            "gravity_m_s2": m.gravity_m_s2(),
+            "wind_ned_m_s": m.wind_ned_m_s().as_slice(),
         },
         "fins": fins,
         "thrusters": thrusters,
@@ -79,24 +79,27 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         let mut s = format!("{} — {}\n", spec.name, spec.description);
         s += &format!(
             "hull     length {:.3} m, max diameter {:.3} m, L/D {:.3}\n         volume {:.2} m^3, CV {:.3} m from the nose, eps1 {:.2} m, eps0 {:.2} m\n",
-            m.hull.length_m, m.hull.max_diameter_m, m.hull.fineness(), m.hull.volume_m3, m.hull.cv_from_nose_m, m.hull.eps1_m, m.crossflow.eps0_m()
+            m.hull().length_m, m.hull().max_diameter_m, m.hull().fineness(), m.hull().volume_m3, m.hull().cv_from_nose_m, m.hull().eps1_m, m.crossflow().eps0_m()
         );
         s += &format!(
             "         Lamb k1 {:.4}, k2 {:.4}, k' {:.4}; crossflow eta {:.4}\n",
-            m.lamb.k1, m.lamb.k2, m.lamb.k_prime, m.crossflow.eta
+            m.lamb().k1,
+            m.lamb().k2,
+            m.lamb().k_prime,
+            m.crossflow().eta
         );
         s += &format!(
             "mass     {:.1} kg (displaced air {:.1} kg, heaviness {:+.1} kg), CG {:?} m\n",
-            m.mass_kg,
+            m.mass_kg(),
             m.displaced_air_kg(),
-            m.mass_kg - m.displaced_air_kg(),
-            m.cg_m.as_slice()
+            m.mass_kg() - m.displaced_air_kg(),
+            m.cg_m().as_slice()
         );
         s += &format!(
             "         inertia about the CV (kg m^2):\n{}",
             matrix_text(&j, "           ")
         );
-        for f in &m.fins {
+        for f in m.fins() {
             let g = &f.aero.geom;
             s += &format!(
                 "fin      {:10} roll {:6.1} deg, area {:.3} m^2, AR_eff {:.3}, CLa/Cla {:.4}{}\n",
@@ -111,7 +114,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
                     .unwrap_or_default()
             );
         }
-        for t in &m.thrusters {
+        for t in m.thrusters() {
             s += &format!(
                 "thruster {:10} at {:?} m, max {:.0} N, share {}\n",
                 t.name,
@@ -122,9 +125,9 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         }
         s += &format!(
             "air      density {} kg/m^3, g {} m/s^2, wind {:?} m/s (NED)\n",
-            m.rho,
-            m.g,
-            m.wind_ned.as_slice()
+            m.air_density_kg_m3(),
+            m.gravity_m_s2(),
+            m.wind_ned_m_s().as_slice()
         );
         s
     });
@@ -135,16 +138,16 @@ pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
     let v = json!({
         "order": ["u", "v", "w", "p", "q", "r"],
         "units": "kg, kg m, kg m^2; about the CV, body axes",
-        "hull": matrix_json(&m.added_mass_hull),
-        "fins": matrix_json(&m.added_mass_fins),
-        "total": matrix_json(&m.added_mass),
+        "hull": matrix_json(&m.added_mass_hull()),
+        "fins": matrix_json(&m.added_mass_fins()),
+        "total": matrix_json(&m.added_mass()),
     });
     emit(as_json, &v, || {
         format!(
             "Added mass (order u v w p q r; kg, kg m, kg m^2; about the CV)\nhull (Eq. 8):\n{}fins (Eq. 10):\n{}total (Eq. 7):\n{}",
-            matrix_text(&m.added_mass_hull, "  "),
-            matrix_text(&m.added_mass_fins, "  "),
-            matrix_text(&m.added_mass, "  ")
+            matrix_text(&m.added_mass_hull(), "  "),
+            matrix_text(&m.added_mass_fins(), "  "),
+            matrix_text(&m.added_mass(), "  ")
         )
     });
     Ok(())
@@ -165,7 +168,8 @@ pub fn forces(
     as_json: bool,
 ) -> Result<(), InputError> {
     let s = State {
-        velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians()) + m.wind_ned,
+        velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians())
+            + m.wind_ned_m_s(),
         ..State::rest()
     };
     // The forces are those of the commands as applied (every term clamps at its actuator);
@@ -180,10 +184,10 @@ pub fn forces(
         terms.insert(n.to_string(), wrench_json(&w));
     }
     let fins: Vec<Value> = m
-        .fins
+        .fins()
         .iter()
         .map(|f| {
-            let flow = f.aero.flow(m.rho, &m.air_motion(&s));
+            let flow = f.aero.flow(m.air_density_kg_m3(), &m.air_motion(&s));
             json!({"name": f.aero.geom.name, "alpha_deg": flow.alpha.to_degrees(), "dynamic_pressure_pa": flow.q0,
                    "normal_force": wrench_json(&f.aero.normal_force(&flow))})
         })

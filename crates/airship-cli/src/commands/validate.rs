@@ -254,7 +254,10 @@ fn builtin(name: &str) -> Result<(VehicleSpec, Model), InputError> {
 
 /// The same vehicle made exactly neutrally buoyant (mass = rho V).
 fn neutral(spec: &VehicleSpec) -> Result<Model, String> {
-    let v = Model::new(spec).map_err(|e| e.to_string())?.hull.volume_m3;
+    let v = Model::new(spec)
+        .map_err(|e| e.to_string())?
+        .hull()
+        .volume_m3;
     let mut s = spec.clone();
     s.mass.total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).map_err(|e| e.to_string())
@@ -301,7 +304,7 @@ fn lamb_checks(ell: &VehicleSpec, out: &mut Vec<Check>) {
                 let mp = m.displaced_air_kg();
                 let (a, b) = (0.5 * ld * d, 0.5 * d);
                 let ip = mp * (a * a + b * b) / 5.0;
-                let ma = &m.added_mass_hull;
+                let ma = &m.added_mass_hull();
                 let ours = [ma[(0, 0)] / mp, ma[(1, 1)] / mp, ma[(4, 4)] / ip];
                 out.push(c.values(&expected, &ours, 5e-5, 0.0));
             }
@@ -323,7 +326,7 @@ fn ellipsoid_volume_check(ell: &VehicleSpec, out: &mut Vec<Check>) {
     match ellipsoid_of(ell, l, d) {
         Ok(m) => out.push(c.values(
             &expected,
-            &[m.hull.volume_m3, m.hull.cv_from_nose_m],
+            &[m.hull().volume_m3, m.hull().cv_from_nose_m],
             0.0,
             1e-9,
         )),
@@ -389,7 +392,7 @@ fn thin_plate_checks(ell: &VehicleSpec, template: Option<&FinSpec>, out: &mut Ve
         s.fins = vec![fin("starboard", 90.0), fin("port", 270.0)];
         let expected = s.environment.air_density_kg_m3 * ca * PI / 4.0 * a * a * b;
         match Model::new(&s) {
-            Ok(m) => out.push(c.values(&[expected], &[m.added_mass_fins[(2, 2)]], 0.0, 0.03)),
+            Ok(m) => out.push(c.values(&[expected], &[m.added_mass_fins()[(2, 2)]], 0.0, 0.03)),
             Err(e) => out.push(c.error(&sig(expected), e)),
         }
     }
@@ -420,13 +423,13 @@ fn thin_airfoil_flap(cf: f64) -> (f64, f64) {
 
 fn flap_checks(sky: &Model, out: &mut Vec<Check>) {
     let mut ratios = vec![0.163, 0.25];
-    if let Some(c) = sky.spec.fins.iter().find_map(|f| f.control.as_ref()) {
+    if let Some(c) = sky.spec().fins.iter().find_map(|f| f.control.as_ref()) {
         ratios.push(c.chord_ratio);
     }
     let theory: Vec<(f64, f64)> = ratios.iter().map(|r| thin_airfoil_flap(*r)).collect();
     let mut tau: Vec<f64> = ratios.iter().map(|r| factors::flap_tau(*r)).collect();
     // The Skyship-500's flaps as the model resolved them (the last ratio).
-    if let Some(fl) = sky.fins.iter().find_map(|f| f.flap.as_ref()) {
+    if let Some(fl) = sky.fins().iter().find_map(|f| f.flap.as_ref()) {
         if ratios.len() == 3 {
             tau[2] = fl.tau;
         }
@@ -474,12 +477,12 @@ fn pendulum_check(sky: &VehicleSpec, axis: &'static str, out: &mut Vec<Check>) {
         Ok(m) => m,
         Err(e) => return out.push(c.error("-", e)),
     };
-    let zg = m.cg_m.z;
+    let zg = m.cg_m().z;
     if zg <= 0.0 {
         return out.push(c.error("-", "the CG is not below the CV: no pendulum"));
     }
-    let i_eff = 1.0 / m.total_mass_inverse[(k, k)];
-    let period = 2.0 * PI * (i_eff / (m.mass_kg * m.g * zg)).sqrt();
+    let i_eff = 1.0 / m.total_mass_inverse()[(k, k)];
+    let period = 2.0 * PI * (i_eff / (m.mass_kg() * m.gravity_m_s2() * zg)).sqrt();
     let a0 = 1.0_f64.to_radians();
     let (roll, pitch) = if k == 3 { (a0, 0.0) } else { (0.0, a0) };
     let s0 = State {
@@ -537,9 +540,9 @@ fn vacuum_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
     let em = |st: &State| {
         let (v, w) = (st.velocity_m_s, st.omega_rad_s);
         let vv = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-        let ke = 0.5 * (vv.transpose() * m.mass_matrix * vv)[0];
-        let p_body = m.mass_kg * (v + w.cross(&m.cg_m));
-        let h_cv = m.inertia_cv * w + m.mass_kg * m.cg_m.cross(&v);
+        let ke = 0.5 * (vv.transpose() * m.mass_matrix() * vv)[0];
+        let p_body = m.mass_kg() * (v + w.cross(&m.cg_m()));
+        let h_cv = m.inertia_cv() * w + m.mass_kg() * m.cg_m().cross(&v);
         let p = st.attitude.transform_vector(&p_body);
         let l = st.position_ned_m.cross(&p) + st.attitude.transform_vector(&h_cv);
         (ke, p, l)
@@ -637,7 +640,7 @@ fn galilean_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
 /// inertial terms) at a steady air-relative velocity, no rotation, level attitude.
 fn aero_wrench(m: &Model, v_air: Vector3<f64>) -> airship_core::Wrench {
     let s = State {
-        velocity_m_s: v_air + m.wind_ned,
+        velocity_m_s: v_air + m.wind_ned_m_s(),
         ..State::rest()
     };
     let t = m.terms(&s, &Inputs::default());
@@ -750,7 +753,7 @@ fn table1_checks(lotte: &VehicleSpec, out: &mut Vec<Check>) -> Option<[[f64; 3];
         }
     };
     let vals = |m: &Model| {
-        let a = &m.added_mass;
+        let a = &m.added_mass();
         [a[(0, 0)], a[(1, 1)], a[(4, 4)]]
     };
     let ours = [vals(&bare), vals(&with)];
@@ -1483,7 +1486,7 @@ fn turn_checks(m: &Model, out: &mut Vec<Check>) -> Option<TurnData> {
     let radius = res
         .last()
         .and_then(|r| r.as_ref().ok())
-        .map(|t| KT25 / t.turn_rate_rad_s.abs() / m.hull.length_m);
+        .map(|t| KT25 / t.turn_rate_rad_s.abs() / m.hull().length_m);
     Some(TurnData {
         rudder_deg: rudders,
         yaw_rate_deg_s: yaw,
@@ -1747,11 +1750,11 @@ pub fn run_checks() -> Result<Report, InputError> {
         format!(
             "{}; {} x {} m, {:.1} m^3, {:.0} kg, {} fins",
             s.description,
-            m.hull.length_m,
-            m.hull.max_diameter_m,
-            m.hull.volume_m3,
-            m.mass_kg,
-            m.fins.len()
+            m.hull().length_m,
+            m.hull().max_diameter_m,
+            m.hull().volume_m3,
+            m.mass_kg(),
+            m.fins().len()
         )
     };
     let vehicles = vec![

@@ -127,7 +127,7 @@ impl FinAero {
 /// unreduced arctangent of the tangent clamped to +-tan(stall) (u = 0 gives +-inf, clamped;
 /// v_n = 0 gives 0), equal to [`FinAero::flow`] to rounding.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FinBatch {
+pub(crate) struct FinBatch {
     pub len: usize,
     r_y: [f64; FinBatch::LANES],
     r_z: [f64; FinBatch::LANES],
