@@ -61,7 +61,7 @@ fn main() {
         inertia::inertial(
             m.mass_kg(),
             &m.cg_m(),
-            &m.inertia_cv(),
+            m.inertia_cv(),
             black_box(&s.velocity_m_s),
             &s.omega_rad_s
         )

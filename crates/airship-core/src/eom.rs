@@ -17,11 +17,13 @@
 //! The state is owned by the caller. Attitude is a unit quaternion (body to NED), so no manoeuvre
 //! meets a gimbal singularity; Euler angles are derived for output and for the linear model.
 
+use crate::environment::Environment;
 use crate::model::Model;
+use crate::terms::added_mass::Blocks;
 use crate::terms::control_surface::{Flap, FlapCoefficients, SurfaceCommands};
 use crate::terms::fin_normal::{FinBatch, FinFlow};
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,6 +239,19 @@ impl Model {
         t
     }
 
+    /// Every term at time `t` (s) in an environment, by name.
+    pub fn terms_in<E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+    ) -> Terms {
+        let mut terms = Terms::default();
+        self.evaluate_in(env, t, s, u, &mut terms);
+        terms
+    }
+
     /// The sum of every term (what Eq. (1) needs), by the same code path as [`Model::terms`].
     #[inline]
     pub fn total_wrench(&self, s: &State, u: &Inputs) -> Wrench {
@@ -247,10 +262,26 @@ impl Model {
 
     /// Evaluate every term in the documented order into a sink: a [`Terms`] keeps them apart,
     /// a [`Wrench`] only sums them (the integrators' path, which then stores nothing per term).
+    /// The air is the vehicle file's ([`Model::steady_air`]).
     #[inline]
     pub fn evaluate<S: TermSink>(&self, s: &State, u: &Inputs, sink: &mut S) {
+        self.evaluate_in(&self.steady_air(), 0.0, s, u, sink);
+    }
+
+    /// As [`Model::evaluate`], at time `t` (s) in an environment.
+    #[inline]
+    pub fn evaluate_in<S: TermSink, E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+        sink: &mut S,
+    ) {
         let cmd = u.surfaces();
         self.evaluate_with(
+            env,
+            t,
             s,
             u,
             |flap| flap.coefficients(flap.deflection(&cmd)),
@@ -269,15 +300,32 @@ impl Model {
         cache: &mut ControlCache,
         sink: &mut S,
     ) {
+        self.evaluate_cached_in(&self.steady_air(), 0.0, s, u, cache, sink);
+    }
+
+    /// As [`Model::evaluate_cached`], at time `t` (s) in an environment; returns the density at
+    /// the CV, which sets the mass matrix.
+    #[inline]
+    pub fn evaluate_cached_in<S: TermSink, E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+        cache: &mut ControlCache,
+        sink: &mut S,
+    ) -> f64 {
         cache.update(self, u);
         let mut flaps = cache.flaps.iter();
         self.evaluate_with(
+            env,
+            t,
             s,
             u,
             |_| *flaps.next().expect("one cached coefficient set per flap"),
             cache.thrust,
             sink,
-        );
+        )
     }
 
     /// Total thrust wrench of every thruster (they usually share one vectoring range, so the last
@@ -297,23 +345,48 @@ impl Model {
         w
     }
 
+    /// The added-mass blocks at a density: the precomputed ones at the model's own.
     #[inline(always)]
-    fn evaluate_with<S: TermSink>(
+    fn blocks_at(&self, rho: f64, own: &Blocks, unit: &Matrix6<f64>) -> Blocks {
+        if rho == self.rho {
+            *own
+        } else {
+            Blocks::of(&(unit * rho))
+        }
+    }
+
+    /// Evaluate every term; returns the density at the CV.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn evaluate_with<S: TermSink, E: Environment + ?Sized>(
         &self,
+        env: &E,
+        t: f64,
         s: &State,
         u: &Inputs,
         mut flap_coefficients: impl FnMut(&Flap) -> FlapCoefficients,
         thrust: Wrench,
         sink: &mut S,
-    ) {
-        let wind_b = self.wind_body(s);
+    ) -> f64 {
+        let cv = env.air(&s.position_ned_m, t);
+        let to_body = |v: &Vector3<f64>| {
+            if *v == Vector3::zeros() {
+                Vector3::zeros()
+            } else {
+                s.attitude.inverse_transform_vector(v)
+            }
+        };
+        let wind_b = to_body(&cv.wind_ned_m_s);
+        let air_accel_b = to_body(&cv.wind_acceleration_ned_m_s2);
         let air = AirMotion {
             v_air: s.velocity_m_s - wind_b,
             omega: s.omega_rad_s,
         };
-        let rho = self.rho;
+        let rho = cv.density_kg_m3;
+        let own_density = rho == self.rho;
         let still_air = wind_b == Vector3::zeros();
-        if !S::ITEMISED && still_air {
+        let steady_air = air_accel_b == Vector3::zeros();
+        if !S::ITEMISED && still_air && own_density {
             // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity (M_A as the
             // coupling takes it).
             let v = &air.v_air;
@@ -340,16 +413,19 @@ impl Model {
                     &s.omega_rad_s,
                 ),
             );
-            sink.add(
-                Term::AddedMassCoupling,
-                added_mass::coupling(&self.coupling_blocks, &air),
-            );
+            let blocks = self.blocks_at(rho, &self.coupling_blocks, &self.coupling_unit);
+            sink.add(Term::AddedMassCoupling, added_mass::coupling(&blocks, &air));
         }
-        if !still_air {
-            sink.add(
-                Term::AddedMassWind,
-                added_mass::steady_wind(&self.added_mass_blocks, &s.omega_rad_s, &wind_b),
-            );
+        if !(still_air && steady_air) {
+            let blocks = self.blocks_at(rho, &self.added_mass_blocks, &self.added_mass_unit);
+            let mut w = Wrench::ZERO;
+            if !still_air {
+                w += added_mass::steady_wind(&blocks, &s.omega_rad_s, &wind_b);
+            }
+            if !steady_air {
+                w += added_mass::accelerating_air(&blocks, &air_accel_b);
+            }
+            sink.add(Term::AddedMassWind, w);
         }
         sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
         sink.add(
@@ -358,15 +434,32 @@ impl Model {
         );
         sink.add(Term::Thrust, thrust);
         sink.add(Term::External, u.external);
+        let uniform = env.is_uniform();
         // Flows first, a few fins at a time: their arctangents are independent and overlap. The
         // terms that do not need the incidence go in before those that do.
         for (fins, batch) in self.fins.chunks(FinBatch::LANES).zip(&self.fin_batches) {
+            // Air that is not uniform is sampled at each fin's reference point: its own wind
+            // (the air motion's velocity) and density.
+            let mut local = [(rho, air); FinBatch::LANES];
             let flows = match batch {
-                Some(b) => b.flows(rho, &air),
-                None => {
+                Some(b) if uniform => b.flows(rho, &air),
+                _ => {
                     let mut flows = [FinFlow::default(); FinBatch::LANES];
-                    for (fl, fin) in flows.iter_mut().zip(fins) {
-                        *fl = fin.aero.flow(rho, &air);
+                    for ((fl, fin), at) in flows.iter_mut().zip(fins).zip(&mut local) {
+                        if !uniform {
+                            let p = s.position_ned_m
+                                + s.attitude
+                                    .transform_vector(&fin.aero.geom.reference_point_m);
+                            let here = env.air(&p, t);
+                            *at = (
+                                here.density_kg_m3,
+                                AirMotion {
+                                    v_air: s.velocity_m_s - to_body(&here.wind_ned_m_s),
+                                    omega: s.omega_rad_s,
+                                },
+                            );
+                        }
+                        *fl = fin.aero.flow(at.0, &at.1);
                     }
                     flows
                 }
@@ -375,18 +468,20 @@ impl Model {
             // point, loading and downwash); the axial velocity is the same at both reference points.
             let mut reversed = [false; FinBatch::LANES];
             let mut flows = flows;
-            for ((flow, fin), rev) in flows.iter_mut().zip(fins).zip(&mut reversed) {
+            for (((flow, fin), rev), at) in
+                flows.iter_mut().zip(fins).zip(&mut reversed).zip(&local)
+            {
                 if flow.u < 0.0 {
-                    *flow = fin.reverse.aero.flow(rho, &air);
+                    *flow = fin.reverse.aero.flow(at.0, &at.1);
                     *rev = true;
                 }
             }
-            for (flow, fin) in flows.iter().zip(fins) {
-                sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
+            for ((flow, fin), at) in flows.iter().zip(fins).zip(&local) {
+                sink.add(Term::AxialDragFins, fin.aero.axial_drag(at.0, flow));
                 if let Some(flap) = &fin.flap {
                     let k = flap_coefficients(flap);
                     if k.delta_rad != 0.0 {
-                        sink.add(Term::ControlSurfaces, flap.force(rho, flow, &k));
+                        sink.add(Term::ControlSurfaces, flap.force(at.0, flow, &k));
                     }
                 }
             }
@@ -422,10 +517,28 @@ impl Model {
             Term::Gravity,
             gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
         );
-        sink.add(
-            Term::Buoyancy,
-            gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down),
-        );
+        let mut buoyancy = gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down);
+        if !steady_air {
+            buoyancy.force +=
+                gravity::accelerating_air_buoyancy(rho, self.hull.volume_m3, &air_accel_b);
+        }
+        sink.add(Term::Buoyancy, buoyancy);
+        rho
+    }
+
+    /// (M + M_A)^-1 applied to a wrench, with M_A at density rho: precomputed at the model's
+    /// own density, solved afresh at any other.
+    #[inline]
+    fn solve_mass(&self, rho: f64, w: &Wrench) -> Vector6<f64> {
+        let x = w.to_vector();
+        if rho == self.rho {
+            self.total_mass_inverse_op.apply(&x)
+        } else {
+            (self.mass_matrix + self.added_mass_unit * rho)
+                .lu()
+                .solve(&x)
+                .unwrap_or_else(|| Vector6::repeat(f64::NAN))
+        }
     }
 
     /// Body accelerations [udot, vdot, wdot, pdot, qdot, rdot] = (M + M_A)^-1 * sum of terms.
@@ -435,18 +548,64 @@ impl Model {
             .apply(&self.total_wrench(s, u).to_vector())
     }
 
+    /// As [`Model::accelerations`], at time `t` (s) in an environment.
+    pub fn accelerations_in<E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+    ) -> Vector6<f64> {
+        let mut w = Wrench::ZERO;
+        let cmd = u.surfaces();
+        let rho = self.evaluate_with(
+            env,
+            t,
+            s,
+            u,
+            |flap| flap.coefficients(flap.deflection(&cmd)),
+            self.thrust_wrench(u.thrust_n, u.vectoring_rad),
+            &mut w,
+        );
+        self.solve_mass(rho, &w)
+    }
+
     /// The full state derivative.
     #[inline]
     pub fn derivative(&self, s: &State, u: &Inputs) -> StateDot {
         self.state_dot(s, &self.accelerations(s, u))
     }
 
+    /// The full state derivative at time `t` (s) in an environment.
+    pub fn derivative_in<E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+    ) -> StateDot {
+        self.state_dot(s, &self.accelerations_in(env, t, s, u))
+    }
+
     /// As [`Model::derivative`], keeping the input-only parts in `cache` (bit-for-bit the same).
     #[inline]
     pub fn derivative_cached(&self, s: &State, u: &Inputs, cache: &mut ControlCache) -> StateDot {
+        self.derivative_cached_in(&self.steady_air(), 0.0, s, u, cache)
+    }
+
+    /// As [`Model::derivative_in`], keeping the input-only parts in `cache`.
+    #[inline]
+    pub fn derivative_cached_in<E: Environment + ?Sized>(
+        &self,
+        env: &E,
+        t: f64,
+        s: &State,
+        u: &Inputs,
+        cache: &mut ControlCache,
+    ) -> StateDot {
         let mut w = Wrench::ZERO;
-        self.evaluate_cached(s, u, cache, &mut w);
-        self.state_dot(s, &self.total_mass_inverse_op.apply(&w.to_vector()))
+        let rho = self.evaluate_cached_in(env, t, s, u, cache, &mut w);
+        self.state_dot(s, &self.solve_mass(rho, &w))
     }
 
     #[inline]

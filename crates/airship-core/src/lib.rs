@@ -7,6 +7,7 @@
 //! See docs/model.md for every term, its equation and sign convention.
 
 pub mod aero;
+pub mod environment;
 pub mod eom;
 pub mod error;
 pub mod factors;
@@ -23,6 +24,7 @@ pub mod terms;
 pub mod trim;
 pub mod vehicle;
 
+pub use environment::{AirSample, Environment, SteadyAir};
 pub use eom::{ControlCache, Inputs, State, StateDot, Term, TermSink, Terms};
 pub use error::Error;
 pub use model::Model;

@@ -1,6 +1,7 @@
 //! A resolved vehicle: everything that depends only on geometry, mass and environment, computed
 //! once, so that evaluating the equations of motion is a handful of arithmetic per term.
 
+use crate::environment::SteadyAir;
 use crate::factors::{self, EtaDCurve, LambFactors};
 use crate::fin::FinGeometry;
 use crate::hull::Hull;
@@ -58,6 +59,10 @@ pub struct Model {
     /// (`fin_added_mass_coupling = "mass_matrix_only"`).
     pub(crate) coupling_added_mass: Matrix6<f64>,
     pub(crate) coupling_blocks: Blocks,
+    /// M_A and the coupling's added mass per unit density (kg/m^3), for air of another density
+    /// than the one the model was built for.
+    pub(crate) added_mass_unit: Matrix6<f64>,
+    pub(crate) coupling_unit: Matrix6<f64>,
     /// M + the coupling's added mass: without wind, the rigid-body inertial terms and the
     /// added-mass coupling are one Kirchhoff expression in it.
     pub(crate) total_mass: SplitMatrix6,
@@ -106,6 +111,7 @@ impl SplitMatrix6 {
         }
     }
 
+    #[cfg(test)]
     pub fn is_split(&self) -> bool {
         self.split.is_some()
     }
@@ -310,6 +316,13 @@ impl Model {
         let added_mass_fins =
             added_mass::fin_matrix(&geoms, &hull, rho, ae.fin_added_mass_efficiency);
         let added_mass = added_mass_hull + added_mass_fins;
+        let unit_hull = added_mass::hull_matrix(&hull, &lamb, 1.0);
+        let added_mass_unit =
+            unit_hull + added_mass::fin_matrix(&geoms, &hull, 1.0, ae.fin_added_mass_efficiency);
+        let coupling_unit = match ae.fin_added_mass_coupling {
+            FinAddedMassCoupling::Paper => added_mass_unit,
+            FinAddedMassCoupling::MassMatrixOnly => unit_hull,
+        };
         for (i, g) in geoms.iter().enumerate() {
             if !(g.area_m2.is_finite() && g.int_0.is_finite()) {
                 return Err(fin_size_err(spec, i));
@@ -482,6 +495,8 @@ impl Model {
             coupling_blocks: Blocks::of(&coupling_added_mass),
             total_mass: SplitMatrix6::new(mass_matrix + coupling_added_mass),
             coupling_added_mass,
+            added_mass_unit,
+            coupling_unit,
             total_mass_inverse_op: SplitMatrix6::new(total_mass_inverse),
             added_mass,
             total_mass_inverse,
@@ -513,6 +528,14 @@ impl Model {
     /// built for (kg/m^3). [`Model::with_air_density`] rebuilds them for another.
     pub fn air_density_kg_m3(&self) -> f64 {
         self.rho
+    }
+    /// The vehicle file's air: its density and steady wind, the environment every evaluation
+    /// that names none flies in.
+    pub fn steady_air(&self) -> SteadyAir {
+        SteadyAir {
+            density_kg_m3: self.rho,
+            wind_ned_m_s: self.wind_ned,
+        }
     }
     /// Gravitational acceleration (m/s^2).
     pub fn gravity_m_s2(&self) -> f64 {

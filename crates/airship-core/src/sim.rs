@@ -2,6 +2,7 @@
 //! two integrators, a fixed-step RK4 (deterministic, bit-for-bit repeatable) and an adaptive
 //! Dormand-Prince 5(4) with error control. The caller owns the state; an observer sees every step.
 
+use crate::environment::Environment;
 use crate::eom::{ControlCache, Inputs, State};
 use crate::model::Model;
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
@@ -266,6 +267,46 @@ impl InputPlan {
         best
     }
 
+    /// The first time after t at which a signal jumps or changes slope (a step, a doublet's
+    /// edges, a ramp's or a sweep's ends, a schedule's rows); None if there is none.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let mut next: Option<f64> = None;
+        let mut edge = |e: f64| {
+            if e > t && next.is_none_or(|n| e < n) {
+                next = Some(e);
+            }
+        };
+        for sig in &self.signals {
+            match sig.shape {
+                Shape::Step { start_s, .. } => edge(start_s),
+                Shape::Ramp { start_s, end_s, .. } => {
+                    edge(start_s);
+                    edge(end_s);
+                }
+                Shape::Doublet {
+                    start_s,
+                    half_period_s,
+                    ..
+                } => {
+                    edge(start_s);
+                    edge(start_s + half_period_s);
+                    edge(start_s + 2.0 * half_period_s);
+                }
+                Shape::SineSweep { start_s, end_s, .. } => {
+                    edge(start_s);
+                    edge(end_s);
+                }
+            }
+        }
+        if let Some(sch) = &self.schedule {
+            let i = sch.time_s.partition_point(|&x| x <= t);
+            if let Some(&e) = sch.time_s.get(i) {
+                edge(e);
+            }
+        }
+        next
+    }
+
     /// Whether the inputs depend on the state as well as on time (a speed hold does).
     pub fn depends_on_state(&self) -> bool {
         self.speed_hold.is_some()
@@ -326,7 +367,14 @@ pub trait Controller {
     fn constant_interval(&self, _t: f64) -> Option<(f64, f64)> {
         None
     }
-    /// Called after every accepted step with its end time and state (default: nothing).
+    /// The first time after `t` at which the commands jump or change slope, if known (default
+    /// None). The adaptive integrator ends a step there rather than step across it.
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+    /// Called after every accepted step with its end time and state (default: nothing). A
+    /// controller whose [`Controller::depends_on_state`] is false must not change its commands
+    /// here (the integrators reuse the last evaluation of a step as the first of the next).
     fn step_done(&mut self, _m: &Model, _t: f64, _s: &State) {}
 }
 
@@ -346,6 +394,9 @@ impl Controller for PlanRef<'_> {
     fn constant_interval(&self, t: f64) -> Option<(f64, f64)> {
         self.0.constant_interval(t)
     }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.0.next_breakpoint(t)
+    }
 }
 
 impl Controller for InputPlan {
@@ -358,31 +409,46 @@ impl Controller for InputPlan {
     fn constant_interval(&self, t: f64) -> Option<(f64, f64)> {
         InputPlan::constant_interval(self, t)
     }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        InputPlan::next_breakpoint(self, t)
+    }
 }
 
-/// What an integrator carries between evaluations: the model, the controller, the input-only
-/// parts of the last evaluation and, for time-only controllers, the last inputs with the times
-/// [a, b) they hold for (just t = a for commands that change continuously).
-struct Evaluator<'a> {
+/// What an integrator carries between evaluations: the model, the controller, the environment
+/// (None: the model's own steady air, on its inlined path), the input-only parts of the last
+/// evaluation and, for time-only controllers, the last inputs with the times [a, b) they hold for
+/// (just t = a for commands that change continuously).
+struct Evaluator<'a, 'e> {
     m: &'a Model,
     ctl: &'a mut dyn Controller,
+    env: Option<&'a mut (dyn Environment + 'e)>,
     cache: ControlCache,
     last_inputs: Option<(f64, f64, Inputs)>,
+    /// Inputs are asked for at times no later than this: just before the input breakpoint a step
+    /// ends at, so every stage of that step sees the commands that held over it.
+    input_time_cap: f64,
 }
 
-impl<'a> Evaluator<'a> {
-    fn new(m: &'a Model, ctl: &'a mut dyn Controller) -> Self {
+impl<'a, 'e> Evaluator<'a, 'e> {
+    fn new(
+        m: &'a Model,
+        ctl: &'a mut dyn Controller,
+        env: Option<&'a mut (dyn Environment + 'e)>,
+    ) -> Self {
         Evaluator {
             m,
             ctl,
+            env,
             cache: ControlCache::new(m),
             last_inputs: None,
+            input_time_cap: f64::INFINITY,
         }
     }
 
     /// The inputs at (t, s), by reference into the evaluator (no copy on the hot path).
     #[inline]
     fn inputs(&mut self, t: f64, s: &State) -> &Inputs {
+        let t = t.min(self.input_time_cap);
         let valid = matches!(self.last_inputs, Some((a, b, _)) if t == a || (a <= t && t < b));
         if !valid || self.ctl.depends_on_state() {
             let u = self.ctl.inputs(self.m, t, s);
@@ -397,7 +463,10 @@ impl<'a> Evaluator<'a> {
         let s = from_vector(x);
         self.inputs(t, &s);
         let u = &self.last_inputs.as_ref().expect("set by inputs()").2;
-        let d = self.m.derivative_cached(&s, u, &mut self.cache);
+        let d = match &self.env {
+            None => self.m.derivative_cached(&s, u, &mut self.cache),
+            Some(e) => self.m.derivative_cached_in(&**e, t, &s, u, &mut self.cache),
+        };
         let mut out = StateVector::zeros();
         out.fixed_rows_mut::<3>(0).copy_from(&d.velocity);
         out.fixed_rows_mut::<3>(3).copy_from(&d.omega);
@@ -407,6 +476,22 @@ impl<'a> Evaluator<'a> {
         out[9] = d.attitude.k;
         out.fixed_rows_mut::<3>(10).copy_from(&d.position);
         out
+    }
+
+    /// After an accepted step: the controller's and the environment's own states advance.
+    fn step_done(&mut self, t: f64, x: &StateVector) {
+        let s = from_vector(x);
+        self.ctl.step_done(self.m, t, &s);
+        if let Some(e) = &mut self.env {
+            e.step_done(t, &s.position_ned_m);
+        }
+    }
+
+    /// Whether the derivative at the end of an accepted step, evaluated as its last stage, is the
+    /// derivative the next step starts from: true unless the inputs or the air may have changed
+    /// in between (state-dependent commands, an environment with state of its own).
+    fn last_stage_reusable(&self) -> bool {
+        self.env.is_none() && !self.ctl.depends_on_state()
     }
 }
 
@@ -566,10 +651,46 @@ pub fn simulate_with(
     controller: &mut dyn Controller,
     integrator: Integrator,
     duration_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    simulate_env(
+        m, None, initial, controller, integrator, duration_s, observe,
+    )
+}
+
+/// As [`simulate_with`], flying in an [`Environment`] instead of the model's own steady air.
+pub fn simulate_in(
+    m: &Model,
+    env: &mut dyn Environment,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    simulate_env(
+        m,
+        Some(env),
+        initial,
+        controller,
+        integrator,
+        duration_s,
+        observe,
+    )
+}
+
+fn simulate_env(
+    m: &Model,
+    env: Option<&mut dyn Environment>,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
     mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
 ) -> Result<SimStats, SimError> {
     run(
         m,
+        env,
         initial,
         controller,
         integrator,
@@ -615,6 +736,46 @@ pub fn simulate_sampled_with(
     integrator: Integrator,
     duration_s: f64,
     interval_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    sampled_env(
+        m, None, initial, controller, integrator, duration_s, interval_s, observe,
+    )
+}
+
+/// As [`simulate_sampled_with`], flying in an [`Environment`].
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_sampled_in(
+    m: &Model,
+    env: &mut dyn Environment,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    observe: impl FnMut(f64, &State, &Inputs) -> bool,
+) -> Result<SimStats, SimError> {
+    sampled_env(
+        m,
+        Some(env),
+        initial,
+        controller,
+        integrator,
+        duration_s,
+        interval_s,
+        observe,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sampled_env(
+    m: &Model,
+    env: Option<&mut dyn Environment>,
+    initial: &State,
+    controller: &mut dyn Controller,
+    integrator: Integrator,
+    duration_s: f64,
+    interval_s: f64,
     mut observe: impl FnMut(f64, &State, &Inputs) -> bool,
 ) -> Result<SimStats, SimError> {
     if !(interval_s.is_finite() && interval_s > 0.0) {
@@ -635,6 +796,7 @@ pub fn simulate_sampled_with(
     match integrator {
         Integrator::Rk4 { .. } => run(
             m,
+            env,
             initial,
             controller,
             integrator,
@@ -656,7 +818,7 @@ pub fn simulate_sampled_with(
             },
         ),
         Integrator::Adaptive { .. } => run_dense(
-            m, initial, controller, integrator, duration_s, interval_s, &mut obs,
+            m, env, initial, controller, integrator, duration_s, interval_s, &mut obs,
         ),
     }
 }
@@ -693,10 +855,18 @@ pub fn fly_with(
     duration_s: f64,
 ) -> Result<(State, SimStats), SimError> {
     let mut last = to_vector(initial);
-    let stats = run(m, initial, controller, integrator, duration_s, |_, x, _| {
-        last = *x;
-        true
-    })?;
+    let stats = run(
+        m,
+        None,
+        initial,
+        controller,
+        integrator,
+        duration_s,
+        |_, x, _| {
+            last = *x;
+            true
+        },
+    )?;
     Ok((from_vector(&last), stats))
 }
 
@@ -704,6 +874,7 @@ pub fn fly_with(
 /// inputs (so a caller that does not need them does not pay for them).
 fn run(
     m: &Model,
+    env: Option<&mut dyn Environment>,
     initial: &State,
     ctl: &mut dyn Controller,
     integrator: Integrator,
@@ -713,7 +884,7 @@ fn run(
     let mut x = to_vector(initial);
     let mut stats = SimStats::default();
     integrator.check(duration_s)?;
-    let mut ev = Evaluator::new(m, ctl);
+    let mut ev = Evaluator::new(m, ctl, env);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
@@ -737,7 +908,7 @@ fn run(
                 stats.steps += 1;
                 stats.derivative_evaluations += 4;
                 check(t, &x)?;
-                ev.ctl.step_done(m, t, &from_vector(&x));
+                ev.step_done(t, &x);
                 if !observe(t, &x, &mut ev) {
                     break;
                 }
@@ -765,8 +936,10 @@ fn run(
     Ok(stats)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn run_dense(
     m: &Model,
+    env: Option<&mut dyn Environment>,
     initial: &State,
     ctl: &mut dyn Controller,
     integrator: Integrator,
@@ -785,7 +958,7 @@ fn run_dense(
     };
     let mut x = to_vector(initial);
     let mut stats = SimStats::default();
-    let mut ev = Evaluator::new(m, ctl);
+    let mut ev = Evaluator::new(m, ctl, env);
     if !observe(0.0, &x, &mut ev) {
         return Ok(stats);
     }
@@ -953,21 +1126,37 @@ fn dopri5(
                 message: "adaptive step size fell below 1e-10 s".into(),
             });
         }
+        // A step that would cross an input breakpoint ends on it instead (the step size the
+        // error control chose is kept for the next step), and every stage of it sees the inputs
+        // that held before the breakpoint: the integrand is smooth over each step.
+        let mut step = h;
+        let mut end = t + h;
+        let breakpoint = ev
+            .ctl
+            .next_breakpoint(t)
+            .filter(|&b| b > t && b < t + h && b < duration);
+        if let Some(b) = breakpoint {
+            step = b - t;
+            end = b;
+            ev.input_time_cap = b.next_down();
+        }
         for i in 1..7 {
             let mut xi = *x;
             for j in 0..i {
                 if A[i][j] != 0.0 {
-                    xi += (h * A[i][j]) * k[j];
+                    xi += (step * A[i][j]) * k[j];
                 }
             }
-            k[i] = ev.deriv(t + C[i] * h, &xi);
+            let ti = if C[i] == 1.0 { end } else { t + C[i] * step };
+            k[i] = ev.deriv(ti, &xi);
         }
+        ev.input_time_cap = f64::INFINITY;
         stats.derivative_evaluations += 6;
         let mut x5 = *x;
         let mut err = StateVector::zeros();
         for i in 0..7 {
-            x5 += (h * B5[i]) * k[i];
-            err += (h * (B5[i] - B4[i])) * k[i];
+            x5 += (step * B5[i]) * k[i];
+            err += (step * (B5[i] - B4[i])) * k[i];
         }
         let mut e2 = 0.0;
         for i in 0..13 {
@@ -977,15 +1166,22 @@ fn dopri5(
         let e = (e2 / 13.0).sqrt();
         if e <= 1.0 {
             let t0 = t;
-            t += h;
-            let d = dense.as_ref().map(|_| Dense::new(x, &x5, &k, h));
+            t = end;
+            let d = dense.as_ref().map(|_| Dense::new(x, &x5, &k, step));
             normalise_quaternion(&mut x5);
             *x = x5;
             check(t, x)?;
-            ev.ctl.step_done(ev.m, t, &from_vector(x));
-            // The next step starts from the derivative at the accepted, renormalised point.
-            k[0] = ev.deriv(t, x);
-            stats.derivative_evaluations += 1;
+            ev.step_done(t, x);
+            // The last stage was evaluated at the step's end (first same as last), so it starts
+            // the next step, unless the inputs change there (a breakpoint, state-dependent
+            // commands) or the air does: then the derivative there is evaluated afresh. The
+            // renormalisation of the quaternion in between changes it by rounding only.
+            if breakpoint.is_none() && ev.last_stage_reusable() {
+                k[0] = k[6];
+            } else {
+                k[0] = ev.deriv(t, x);
+                stats.derivative_evaluations += 1;
+            }
             stats.steps += 1;
             let go = match (&mut dense, &d) {
                 (Some(f), Some(d)) => f(t0, t, d, x, ev),
@@ -994,8 +1190,16 @@ fn dopri5(
             if !go {
                 return Ok(());
             }
+            if breakpoint.is_some() {
+                // The error was measured over the shortened step: keep the size chosen before.
+                continue;
+            }
         } else {
             stats.rejected += 1;
+            if breakpoint.is_some() {
+                // Scale what was tried, not the longer step it replaced.
+                h = step;
+            }
         }
         let factor = if e == 0.0 {
             5.0

@@ -61,7 +61,7 @@ fn swept_tapered_planform_integrals_match_the_trapezoid_closed_forms() {
     // polynomial parts and converges fast on 1/s^2.
     let h = common::ellipsoid();
     let (cr, ct, b, sweep, le_r) = (3.0, 1.2, 1.8, 40.0_f64, 14.5);
-    let g = FinGeometry::new(&fin(90.0, le_r, cr, ct, b, sweep), &h.hull());
+    let g = FinGeometry::new(&fin(90.0, le_r, cr, ct, b, sweep), h.hull());
     let r = g.s_root_m;
     assert!((r - h.hull().radius(le_r + 0.5 * cr)).abs() < 1e-15);
     let area = 0.5 * (cr + ct) * b;
@@ -122,7 +122,7 @@ fn chordwise_tables_give_their_lift_slope_and_centre_of_pressure() {
             x_over_c: xs.clone(),
             dcp_dalpha: dcp,
         };
-        let g = FinGeometry::new(&f, &h.hull());
+        let g = FinGeometry::new(&f, h.hull());
         assert!(
             (g.section_lift_slope - slope).abs() < 1e-12,
             "{xs:?}: {}",
@@ -135,7 +135,7 @@ fn chordwise_tables_give_their_lift_slope_and_centre_of_pressure() {
             g.int_x / g.int_0
         );
         // Reverse flow mirrors the loading: the centre of pressure moves to 1 - xcp.
-        let gr = FinGeometry::tail_leading(&f, &h.hull());
+        let gr = FinGeometry::tail_leading(&f, h.hull());
         let want_r = h.hull().x_of(15.0 + (1.0 - xcp) * 3.0);
         assert!((gr.int_x / gr.int_0 - want_r).abs() < 1e-12);
     }

@@ -261,7 +261,7 @@ fn fin_added_mass_efficiency_follows_the_strip_basis() {
 #[test]
 fn munk_moment_sign_magnitude_and_axial_limit() {
     let m = common::skyship();
-    let b = Blocks::of(&m.added_mass());
+    let b = Blocks::of(m.added_mass());
     let (m11, m33, m22) = (
         m.added_mass()[(0, 0)],
         m.added_mass()[(2, 2)],
@@ -301,7 +301,7 @@ fn added_mass_coupling_matches_the_component_form_of_kirchhoffs_equations() {
         ([0.0, 0.0, 2.0], [0.1, 0.0, -0.2]),
     ] {
         let a = air(v, w);
-        let t = added_mass::coupling(&Blocks::of(&m.added_mass()), &a);
+        let t = added_mass::coupling(&Blocks::of(m.added_mass()), &a);
         let ([u, v, w], [p, q, r]) = (v, w);
         let want = [
             m22 * v * r - m33 * w * q,
@@ -383,7 +383,7 @@ fn rectangular_fin_planform_integral_has_closed_form() {
     // Flat plate (C_l_alpha = 2 pi), rectangular fin of chord c from s = R to b:
     // int int dCp/dalpha (1 + R^2/s^2) = 2 pi c (b - R^2/b).
     let h = common::ellipsoid();
-    let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), &h.hull());
+    let g = FinGeometry::new(&rect_fin("f", 90.0, 15.0, 3.0, 2.0), h.hull());
     let (r, b) = (g.s_root_m, g.s_tip_m);
     let want = 2.0 * PI * 3.0 * (b - r * r / b);
     assert!(
@@ -1087,7 +1087,7 @@ fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
     let a = air([12.0, -1.0, 1.5], [0.01, -0.02, 0.03]);
     let cp = added_mass::coupling(&added_mass::Blocks::of(paper.coupling_added_mass()), &a);
     let ca = added_mass::coupling(&added_mass::Blocks::of(alt.coupling_added_mass()), &a);
-    let cf = added_mass::coupling(&Blocks::of(&paper.added_mass_fins()), &a);
+    let cf = added_mass::coupling(&Blocks::of(paper.added_mass_fins()), &a);
     let d = cp - ca - cf;
     assert!(d.force.norm() + d.moment.norm() < 1e-9 * (cp.force.norm() + cp.moment.norm()));
     // Through the whole evaluation (summed and itemised paths): the same difference.
@@ -1100,7 +1100,7 @@ fn fin_added_mass_coupling_option_changes_only_the_velocity_coupling() {
         paper.total_wrench(&st, &Inputs::default()) - alt.total_wrench(&st, &Inputs::default());
     assert!((dw.moment - cf.moment).norm() < 1e-9 * cf.moment.norm());
     let steady = added_mass::coupling(
-        &Blocks::of(&paper.added_mass_fins()),
+        &Blocks::of(paper.added_mass_fins()),
         &air([12.0, 0.0, 1.5], [0.0; 3]),
     );
     let f = &paper.added_mass_fins();

@@ -97,7 +97,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         );
         s += &format!(
             "         inertia about the CV (kg m^2):\n{}",
-            matrix_text(&j, "           ")
+            matrix_text(j, "           ")
         );
         for f in m.fins() {
             let g = &f.aero.geom;
@@ -138,16 +138,16 @@ pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
     let v = json!({
         "order": ["u", "v", "w", "p", "q", "r"],
         "units": "kg, kg m, kg m^2; about the CV, body axes",
-        "hull": matrix_json(&m.added_mass_hull()),
-        "fins": matrix_json(&m.added_mass_fins()),
-        "total": matrix_json(&m.added_mass()),
+        "hull": matrix_json(m.added_mass_hull()),
+        "fins": matrix_json(m.added_mass_fins()),
+        "total": matrix_json(m.added_mass()),
     });
     emit(as_json, &v, || {
         format!(
             "Added mass (order u v w p q r; kg, kg m, kg m^2; about the CV)\nhull (Eq. 8):\n{}fins (Eq. 10):\n{}total (Eq. 7):\n{}",
-            matrix_text(&m.added_mass_hull(), "  "),
-            matrix_text(&m.added_mass_fins(), "  "),
-            matrix_text(&m.added_mass(), "  ")
+            matrix_text(m.added_mass_hull(), "  "),
+            matrix_text(m.added_mass_fins(), "  "),
+            matrix_text(m.added_mass(), "  ")
         )
     });
     Ok(())

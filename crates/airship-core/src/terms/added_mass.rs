@@ -138,6 +138,19 @@ pub fn kirchhoff(air: &AirMotion, p: &Vector3<f64>, h: &Vector3<f64>) -> Wrench 
     }
 }
 
+/// Air accelerating at a (body axes, the air particle's acceleration Dw/Dt): the air-relative
+/// acceleration is then vdot - a (besides the rotation's part), so moving -M_A (vdot_rel, wdot) to
+/// the left of Eq. (1) leaves +M_A[:, 0..3] a on the right. With the pressure gradient on the
+/// displaced volume ([`crate::terms::gravity::accelerating_air_buoyancy`]) a body as dense as the
+/// air, with its CG at the CV, moves with the air.
+#[inline]
+pub fn accelerating_air(b: &Blocks, air_accel_body: &Vector3<f64>) -> Wrench {
+    Wrench {
+        force: b.m11 * air_accel_body,
+        moment: b.m21 * air_accel_body,
+    }
+}
+
 /// In a steady wind the air-relative acceleration is vdot + w x v_wind (v_wind in body axes), so
 /// moving -M_A (vdot_rel, wdot) to the left of Eq. (1) leaves -M_A[:, 0..3] (w x v_wind) on the right.
 #[inline]

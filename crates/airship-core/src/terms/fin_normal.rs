@@ -188,6 +188,7 @@ impl FinBatch {
     }
 
     /// [u, v_n, alpha, speed] per lane, one lane at a time: the reference for the packed version.
+    #[cfg(any(test, not(target_arch = "x86_64")))]
     #[inline(always)]
     pub fn lanes_scalar(&self, air: &AirMotion) -> [[f64; 4]; 4] {
         let (v, w) = (&air.v_air, &air.omega);
@@ -274,6 +275,7 @@ impl FinBatch {
 }
 
 /// maxpd/minpd semantics: the second operand unless the first compares greater (less).
+#[cfg(any(test, not(target_arch = "x86_64")))]
 #[inline(always)]
 fn lane_max(a: f64, b: f64) -> f64 {
     if a > b {
@@ -282,6 +284,7 @@ fn lane_max(a: f64, b: f64) -> f64 {
         b
     }
 }
+#[cfg(any(test, not(target_arch = "x86_64")))]
 #[inline(always)]
 fn lane_min(a: f64, b: f64) -> f64 {
     if a < b {

@@ -22,6 +22,19 @@ pub fn buoyancy(rho: f64, g: f64, volume_m3: f64, down: &Vector3<f64>) -> Wrench
     }
 }
 
+/// The pressure gradient of air accelerating at a (body axes, m/s^2) on the displaced volume:
+/// rho V a at the CV. In accelerating air the pressure field is that of hydrostatics in g - a,
+/// so the buoyancy of Eq. (4) becomes rho V (a - g); this is the part in a (docs/model.md,
+/// "Environment").
+#[inline]
+pub fn accelerating_air_buoyancy(
+    rho: f64,
+    volume_m3: f64,
+    air_accel_body: &Vector3<f64>,
+) -> Vector3<f64> {
+    rho * volume_m3 * air_accel_body
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,78 @@
+//! The air the vehicle flies in: the seam between the model and whatever describes the atmosphere
+//! and the wind. The model asks an [`Environment`] for the air at a point and time; it samples it
+//! at the CV (hull, gravity, buoyancy and the added-mass terms) and, when the air is not the same
+//! everywhere, at each fin's reference point (its flow, normal force, downwash on the hull, flap
+//! and axial drag). [`SteadyAir`], uniform density and a steady wind, is the default: the vehicle
+//! file's `[environment]`, and with it every result is bit for bit what it was before the seam.
+
+use nalgebra::Vector3;
+
+/// The air at one point and instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirSample {
+    /// Density (kg/m^3).
+    pub density_kg_m3: f64,
+    /// Velocity of the air, NED (m/s).
+    pub wind_ned_m_s: Vector3<f64>,
+    /// Rate of change of the wind at the fixed point, dw/dt, NED (m/s^2): what a filter driving
+    /// the wind integrates.
+    pub wind_rate_ned_m_s2: Vector3<f64>,
+    /// Acceleration of the air particle there, Dw/Dt = dw/dt + (w . grad) w, NED (m/s^2). It sets
+    /// the pressure gradient the air exerts on the displaced volume and the added-mass reaction
+    /// (docs/model.md, "Environment").
+    pub wind_acceleration_ned_m_s2: Vector3<f64>,
+}
+
+impl AirSample {
+    /// Still air of a density.
+    pub fn still(density_kg_m3: f64) -> AirSample {
+        AirSample {
+            density_kg_m3,
+            wind_ned_m_s: Vector3::zeros(),
+            wind_rate_ned_m_s2: Vector3::zeros(),
+            wind_acceleration_ned_m_s2: Vector3::zeros(),
+        }
+    }
+}
+
+/// What the air does where the vehicle flies.
+///
+/// `air` must depend only on its arguments and on state that changes in `step_done`: the
+/// integrators call it at every stage of a step (also of a rejected adaptive step). State of its
+/// own (turbulence filters, a gust's phase) advances in `step_done`, once per accepted step, the
+/// same contract as [`crate::sim::Controller`].
+pub trait Environment {
+    /// The air at a position (NED, m) and time (s).
+    fn air(&self, position_ned_m: &Vector3<f64>, time_s: f64) -> AirSample;
+    /// Whether the air is the same at every point at a given instant (default false). When true
+    /// the model samples it once, at the CV, for the whole vehicle.
+    fn is_uniform(&self) -> bool {
+        false
+    }
+    /// Called after every accepted integration step with its end time and the CV's position.
+    fn step_done(&mut self, _time_s: f64, _position_ned_m: &Vector3<f64>) {}
+}
+
+/// Uniform air of one density moving with one steady wind: the vehicle file's `[environment]`
+/// and the default of every evaluation that names no environment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyAir {
+    /// Density (kg/m^3).
+    pub density_kg_m3: f64,
+    /// Velocity of the air, NED (m/s).
+    pub wind_ned_m_s: Vector3<f64>,
+}
+
+impl Environment for SteadyAir {
+    #[inline(always)]
+    fn air(&self, _position_ned_m: &Vector3<f64>, _time_s: f64) -> AirSample {
+        AirSample {
+            wind_ned_m_s: self.wind_ned_m_s,
+            ..AirSample::still(self.density_kg_m3)
+        }
+    }
+    #[inline(always)]
+    fn is_uniform(&self) -> bool {
+        true
+    }
+}
