@@ -108,7 +108,7 @@ fn benches(c: &mut Criterion) {
     let lm = linear::linearize(&m, &tr, linear::RELATIVE_STEP);
     let freqs = linear::log_grid(0.01, 10.0, 500);
     c.bench_function("bode_500_frequencies", |b| {
-        b.iter(|| linear::bode(black_box(&lm), 0, 2, &freqs))
+        b.iter(|| linear::bode(black_box(&lm), 0, 2, &freqs).unwrap())
     });
 
     let rudders: Vec<f64> = (-6..=6).map(|i| (5.0 * i as f64).to_radians()).collect();

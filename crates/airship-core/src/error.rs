@@ -1,6 +1,7 @@
 //! The core's errors as one type, for programs that handle several kinds with `?`. Each kind keeps
 //! its own typed error (with its fields); the CLI and other front ends word the messages.
 
+use crate::linear::LinearError;
 use crate::modes::SweepError;
 use crate::sim::SimError;
 use crate::trim::TrimError;
@@ -18,6 +19,8 @@ pub enum Error {
     Sweep(SweepError),
     /// A simulation that could not start or stopped (non-finite state, bad step).
     Simulation(SimError),
+    /// A linear analysis refused (a non-finite or non-square matrix, an index out of range).
+    Linear(LinearError),
 }
 
 impl std::fmt::Display for Error {
@@ -27,6 +30,7 @@ impl std::fmt::Display for Error {
             Error::Trim(e) => e.fmt(f),
             Error::Sweep(e) => e.fmt(f),
             Error::Simulation(e) => e.fmt(f),
+            Error::Linear(e) => e.fmt(f),
         }
     }
 }
@@ -38,6 +42,7 @@ impl std::error::Error for Error {
             Error::Trim(e) => Some(e),
             Error::Sweep(e) => Some(e),
             Error::Simulation(e) => Some(e),
+            Error::Linear(e) => Some(e),
         }
     }
 }
@@ -60,5 +65,10 @@ impl From<SweepError> for Error {
 impl From<SimError> for Error {
     fn from(e: SimError) -> Self {
         Error::Simulation(e)
+    }
+}
+impl From<LinearError> for Error {
+    fn from(e: LinearError) -> Self {
+        Error::Linear(e)
     }
 }

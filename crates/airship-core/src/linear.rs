@@ -88,6 +88,82 @@ pub(crate) fn f(m: &Model, x: &[f64; 8], u: &[f64; 5], base: &Inputs, psi: f64) 
     [a[0], a[2], a[4], thdot, a[1], a[3], a[5], phidot]
 }
 
+/// What the linear-analysis functions refuse, rather than panic, hang or return NaN.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum LinearError {
+    /// An eigen-analysis of a matrix that is not square.
+    NotSquare { rows: usize, cols: usize },
+    /// A matrix entry that is NaN or infinite (the eigenvalue iteration would not converge).
+    NonFinite { row: usize, col: usize, value: f64 },
+    /// An input index beyond [`INPUTS`].
+    NoSuchInput { index: usize },
+    /// An output index beyond [`STATES`] (the outputs are the states).
+    NoSuchOutput { index: usize },
+    /// Arguments whose lengths disagree (the point, the steps, the bounds, or a function's
+    /// output from one evaluation to the next).
+    Lengths {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+}
+
+impl std::fmt::Display for LinearError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LinearError::NotSquare { rows, cols } => {
+                write!(
+                    f,
+                    "a {rows} x {cols} matrix has no eigenvalues (it is not square)"
+                )
+            }
+            LinearError::NonFinite { row, col, value } => {
+                write!(
+                    f,
+                    "the matrix entry ({row}, {col}) is {value}: not a finite number"
+                )
+            }
+            LinearError::NoSuchInput { index } => write!(
+                f,
+                "input {index} does not exist (the inputs are {} : 0..{})",
+                INPUTS.join(", "),
+                INPUTS.len() - 1
+            ),
+            LinearError::NoSuchOutput { index } => write!(
+                f,
+                "output {index} does not exist (the outputs are the states {} : 0..{})",
+                STATES.join(", "),
+                STATES.len() - 1
+            ),
+            LinearError::Lengths {
+                what,
+                expected,
+                got,
+            } => write!(f, "{what} has {got} entries, expected {expected}"),
+        }
+    }
+}
+
+impl std::error::Error for LinearError {}
+
+/// The first non-finite entry of a matrix, as an error.
+fn finite(a: &DMatrix<f64>) -> Result<(), LinearError> {
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            let value = a[(i, j)];
+            if !value.is_finite() {
+                return Err(LinearError::NonFinite {
+                    row: i,
+                    col: j,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Relative central-difference step. For a smooth F the truncation error is O(h^2) and rounding
 /// O(eps/h); h ~ eps^(1/3) balances them. 1e-5 of each variable's scale (below) is that order.
 pub const RELATIVE_STEP: f64 = 1e-5;
@@ -99,7 +175,16 @@ pub fn jacobian(
     x0: &[f64],
     steps: &[f64],
     lower: &[f64],
-) -> DMatrix<f64> {
+) -> Result<DMatrix<f64>, LinearError> {
+    for (what, v) in [("the steps", steps), ("the lower bounds", lower)] {
+        if v.len() != x0.len() {
+            return Err(LinearError::Lengths {
+                what,
+                expected: x0.len(),
+                got: v.len(),
+            });
+        }
+    }
     let f0 = f(x0);
     let mut jac = DMatrix::zeros(f0.len(), x0.len());
     for j in 0..x0.len() {
@@ -115,11 +200,20 @@ pub fn jacobian(
             (f(&xm), 2.0 * h)
         };
         let fp = f(&xp);
+        for v in [&fp, &fm] {
+            if v.len() != f0.len() {
+                return Err(LinearError::Lengths {
+                    what: "the function's output",
+                    expected: f0.len(),
+                    got: v.len(),
+                });
+            }
+        }
         for i in 0..f0.len() {
             jac[(i, j)] = (fp[i] - fm[i]) / div;
         }
     }
-    jac
+    Ok(jac)
 }
 
 /// Linearise about a trim by central differences, with steps `relative_step` times a scale per
@@ -157,7 +251,8 @@ pub fn linearize(m: &Model, trim: &TrimResult, relative_step: f64) -> LinearMode
     let input_steps = [1.0, 1.0, 1.0, tscale, 1.0].map(|v| v * relative_step);
     let fx = |x: &[f64]| f(m, x.try_into().unwrap(), &u0, ui, psi).to_vec();
     let fu = |u: &[f64]| f(m, &x0, u.try_into().unwrap(), ui, psi).to_vec();
-    let ja = jacobian(fx, &x0, &state_steps, &[f64::NEG_INFINITY; 8]);
+    // The lengths are fixed by the types: these cannot fail.
+    let ja = jacobian(fx, &x0, &state_steps, &[f64::NEG_INFINITY; 8]).expect("8 states");
     let jb = jacobian(
         fu,
         &u0,
@@ -169,7 +264,8 @@ pub fn linearize(m: &Model, trim: &TrimResult, relative_step: f64) -> LinearMode
             0.0,
             f64::NEG_INFINITY,
         ],
-    );
+    )
+    .expect("5 inputs");
     LinearModel {
         a: Mat8::from_fn(|i, j| ja[(i, j)]),
         b: Mat8x5::from_fn(|i, j| jb[(i, j)]),
@@ -187,12 +283,20 @@ pub type EigenBasis = (Complex<f64>, Vec<DVector<Complex<f64>>>);
 /// Eigenvalues of a real square matrix, each with an orthonormal basis of its eigenspace: one
 /// vector for a simple eigenvalue, k vectors for k (numerically) repeated eigenvalues (the k
 /// smallest right singular vectors of A - lambda I), so callers can pick a vector inside it.
-pub fn eigen_bases(a: &DMatrix<f64>) -> Vec<EigenBasis> {
+pub fn eigen_bases(a: &DMatrix<f64>) -> Result<Vec<EigenBasis>, LinearError> {
+    if !a.is_square() {
+        return Err(LinearError::NotSquare {
+            rows: a.nrows(),
+            cols: a.ncols(),
+        });
+    }
+    finite(a)?;
     let n = a.nrows();
     let vals = a.clone().complex_eigenvalues();
     let ac = a.map(|v| Complex::new(v, 0.0));
     let tol = 1e-7 * a.norm().max(1e-12);
-    vals.iter()
+    let out = vals
+        .iter()
         .map(|&lam| {
             let k = vals
                 .iter()
@@ -214,15 +318,16 @@ pub fn eigen_bases(a: &DMatrix<f64>) -> Vec<EigenBasis> {
                 .collect();
             (lam, basis)
         })
-        .collect()
+        .collect();
+    Ok(out)
 }
 
 /// Eigenvalues and unit eigenvectors (the first basis vector of each eigenspace).
-pub fn eigen(a: &DMatrix<f64>) -> Vec<(Complex<f64>, DVector<Complex<f64>>)> {
-    eigen_bases(a)
+pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<(Complex<f64>, DVector<Complex<f64>>)>, LinearError> {
+    Ok(eigen_bases(a)?
         .into_iter()
         .map(|(l, mut b)| (l, b.swap_remove(0)))
-        .collect()
+        .collect())
 }
 
 /// Natural frequency (rad/s) and damping ratio of an eigenvalue: |lambda| and -Re/|lambda|.
@@ -247,7 +352,21 @@ pub fn time_constant(l: Complex<f64>) -> f64 {
 
 /// Frequency response of output `out` to input `inp` at each frequency (rad/s):
 /// G(jw) = C (jw I - A)^-1 B + D. Magnitude in dB, phase in degrees, unwrapped along the grid.
-pub fn bode(lm: &LinearModel, inp: usize, out: usize, freqs: &[f64]) -> (Vec<f64>, Vec<f64>) {
+pub fn bode(
+    lm: &LinearModel,
+    inp: usize,
+    out: usize,
+    freqs: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), LinearError> {
+    if inp >= INPUTS.len() {
+        return Err(LinearError::NoSuchInput { index: inp });
+    }
+    if out >= STATES.len() {
+        return Err(LinearError::NoSuchOutput { index: out });
+    }
+    let dyn_of = |m: &dyn Fn(usize, usize) -> f64, r, c| DMatrix::from_fn(r, c, |i, j| m(i, j));
+    finite(&dyn_of(&|i, j| lm.a[(i, j)], 8, 8))?;
+    finite(&dyn_of(&|i, j| lm.b[(i, j)], 8, 5))?;
     let a = lm.a.map(|v| Complex::new(v, 0.0));
     let b = lm.b.column(inp).map(|v| Complex::new(v, 0.0));
     let c = lm.c.row(out).map(|v| Complex::new(v, 0.0));
@@ -273,7 +392,7 @@ pub fn bode(lm: &LinearModel, inp: usize, out: usize, freqs: &[f64]) -> (Vec<f64
         prev = Some(ph);
         phase.push(ph);
     }
-    (mag, phase)
+    Ok((mag, phase))
 }
 
 /// n frequencies log-spaced from w0 to w1 (rad/s).

@@ -37,7 +37,7 @@
 //! the previous (lower) speed of the sweep (else the same family's, when the name's kind changed);
 //! 1 when there is neither (the sweep's first speed, or a family absent at the previous speed). It reports how smoothly a mode changes; it does not name it.
 
-use crate::linear::{self, LinearModel, Mat4};
+use crate::linear::{self, LinearError, LinearModel, Mat4};
 use crate::model::Model;
 use crate::trim::{self, TrimError, TrimResult, TrimVar};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -312,9 +312,9 @@ fn axis_aligned(given: &[DVector<Complex<f64>>]) -> Vec<DVector<Complex<f64>>> {
 /// Real neutral roots within [`NEUTRAL_TOLERANCE_1_S`] of each other (the double zero of each block
 /// at hover, split by the linearisation's noise) are one repeated eigenvalue: their eigenspace is
 /// spanned by the k smallest right singular vectors of A - lambda I.
-fn roots(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<Root> {
+fn roots(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Result<Vec<Root>, LinearError> {
     let ad = DMatrix::from_fn(4, 4, |i, j| a[(i, j)]);
-    let pairs = linear::eigen_bases(&ad);
+    let pairs = linear::eigen_bases(&ad)?;
     let kinds = block.kinds();
     let tol = 1e-7 * ad.norm().max(1e-12);
     let scale = pairs
@@ -365,7 +365,7 @@ fn roots(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<Root> {
             space,
         });
     }
-    out
+    Ok(out)
 }
 
 /// Magnitudes of a unit vector's components over its largest.
@@ -495,19 +495,29 @@ fn families_of(block: Block, rs: &[Root]) -> Vec<usize> {
 /// real eigenvalue and one per complex pair (the Im > 0 member), named as the module docs say,
 /// ordered by family then by descending real part; `continuity` is 1. `u_ref` (m/s) and `l_ref`
 /// (m) nondimensionalise the eigenvectors (u_e and V^(1/3)).
-pub fn block_modes(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<Mode> {
-    named(a, block, u_ref, l_ref)
+pub fn block_modes(
+    a: &Mat4,
+    block: Block,
+    u_ref: f64,
+    l_ref: f64,
+) -> Result<Vec<Mode>, LinearError> {
+    Ok(named(a, block, u_ref, l_ref)?
         .into_iter()
         .map(|(m, _)| m)
-        .collect()
+        .collect())
 }
 
 /// A unit nondimensional eigenspace basis.
 type Space = Vec<DVector<Complex<f64>>>;
 
 /// As [`block_modes`], with each mode's eigenspace (unit nondimensional basis).
-fn named(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<(Mode, Space)> {
-    let rs = roots(a, block, u_ref, l_ref);
+fn named(
+    a: &Mat4,
+    block: Block,
+    u_ref: f64,
+    l_ref: f64,
+) -> Result<Vec<(Mode, Space)>, LinearError> {
+    let rs = roots(a, block, u_ref, l_ref)?;
     let fam = families_of(block, &rs);
     let scale = rs
         .iter()
@@ -561,32 +571,55 @@ fn named(a: &Mat4, block: Block, u_ref: f64, l_ref: f64) -> Vec<(Mode, Space)> {
             .then(b.1.eigenvalue.re.total_cmp(&a.1.eigenvalue.re))
             .then(b.1.eigenvalue.im.total_cmp(&a.1.eigenvalue.im))
     });
-    out.into_iter().map(|(_, m, s)| (m, s)).collect()
+    Ok(out.into_iter().map(|(_, m, s)| (m, s)).collect())
 }
 
+/// A speed of a sweep that could not be analysed, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepError {
     pub speed_m_s: f64,
-    /// Why the speed could not be trimmed (kept whole: the worst equation, the best point).
-    pub trim: TrimError,
+    pub reason: SweepReason,
+}
+
+/// Why a speed of a sweep could not be analysed.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SweepReason {
+    /// It could not be trimmed (kept whole: the worst equation, the best point).
+    Trim(TrimError),
+    /// Its linear model could not be analysed (a non-finite entry).
+    Linear(LinearError),
 }
 
 impl SweepError {
     /// The reason, as text.
     pub fn message(&self) -> String {
-        self.trim.to_string()
+        match &self.reason {
+            SweepReason::Trim(e) => e.to_string(),
+            SweepReason::Linear(e) => format!("its linear model cannot be analysed: {e}"),
+        }
+    }
+    /// The trim failure, when that is the reason.
+    pub fn trim(&self) -> Option<&TrimError> {
+        match &self.reason {
+            SweepReason::Trim(e) => Some(e),
+            SweepReason::Linear(_) => None,
+        }
     }
 }
 
 impl std::fmt::Display for SweepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "at {} m/s: {}", self.speed_m_s, self.trim)
+        write!(f, "at {} m/s: {}", self.speed_m_s, self.message())
     }
 }
 
 impl std::error::Error for SweepError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&self.trim)
+        match &self.reason {
+            SweepReason::Trim(e) => Some(e),
+            SweepReason::Linear(e) => Some(e),
+        }
     }
 }
 
@@ -619,14 +652,14 @@ pub fn sweep_partial(m: &Model, speeds: &[f64]) -> PartialSweep {
             }
             Err(e) => untrimmed.push(SweepError {
                 speed_m_s: v,
-                trim: e,
+                reason: SweepReason::Trim(e),
             }),
         }
     }
-    PartialSweep {
-        speeds: analyse(m, trims),
-        untrimmed,
-    }
+    let (speeds, unanalysed) = analyse(m, trims);
+    untrimmed.extend(unanalysed);
+    untrimmed.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
+    PartialSweep { speeds, untrimmed }
 }
 
 /// Trim, linearise and analyse at each speed (m/s, any order). Results in ascending speed.
@@ -643,15 +676,31 @@ pub fn sweep(m: &Model, speeds: &[f64]) -> Result<Vec<SpeedModes>, SweepError> {
 
 /// Linearise and analyse trimmed points (ascending speed): name each speed's modes on their own,
 /// then measure each mode's continuity with the previous speed.
-fn analyse(m: &Model, trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>) -> Vec<SpeedModes> {
+fn analyse(
+    m: &Model,
+    trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>,
+) -> (Vec<SpeedModes>, Vec<SweepError>) {
     let l_ref = m.reference_length_m();
     let mut out: Vec<SpeedModes> = Vec::with_capacity(trims.len());
+    let mut failed = Vec::new();
     let mut prev: Vec<(Mode, Space)> = Vec::new();
     for (v, tr, extra) in trims {
         let lm = linear::linearize(m, &tr, linear::RELATIVE_STEP);
         let u_ref = v.max(1.0);
-        let mut cur = named(&lm.a_long(), Block::Longitudinal, u_ref, l_ref);
-        cur.extend(named(&lm.a_lat(), Block::Lateral, u_ref, l_ref));
+        let both = named(&lm.a_long(), Block::Longitudinal, u_ref, l_ref).and_then(|mut c| {
+            c.extend(named(&lm.a_lat(), Block::Lateral, u_ref, l_ref)?);
+            Ok(c)
+        });
+        let mut cur = match both {
+            Ok(c) => c,
+            Err(e) => {
+                failed.push(SweepError {
+                    speed_m_s: v,
+                    reason: SweepReason::Linear(e),
+                });
+                continue;
+            }
+        };
         if !prev.is_empty() {
             for (md, _) in cur.iter_mut() {
                 let w = unit(DVector::from_column_slice(&md.eigenvector));
@@ -678,5 +727,5 @@ fn analyse(m: &Model, trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>) -> Vec<
             modes,
         });
     }
-    out
+    (out, failed)
 }

@@ -12,7 +12,7 @@ fn jacobian_of_a_known_nonlinear_system() {
     // f(x, y) = (x^2 y, sin x + e^y); analytic J = [[2xy, x^2], [cos x, e^y]].
     let f = |x: &[f64]| vec![x[0] * x[0] * x[1], x[0].sin() + x[1].exp()];
     let (x, y) = (0.7, -0.3);
-    let j = linear::jacobian(f, &[x, y], &[1e-5, 1e-5], &[f64::NEG_INFINITY; 2]);
+    let j = linear::jacobian(f, &[x, y], &[1e-5, 1e-5], &[f64::NEG_INFINITY; 2]).unwrap();
     let want = [[2.0 * x * y, x * x], [x.cos(), y.exp()]];
     for i in 0..2 {
         for k in 0..2 {
@@ -116,7 +116,7 @@ fn eigen_matches_analytic_cases() {
     // Damped oscillator: lambda = -zeta w +- j w sqrt(1 - zeta^2), closed form.
     let (w, z) = (2.0, 0.3);
     let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w * w, -2.0 * z * w]);
-    let ev = linear::eigen(&a);
+    let ev = linear::eigen(&a).unwrap();
     let want = Complex::new(-z * w, w * (1.0 - z * z).sqrt());
     let l = ev.iter().find(|(l, _)| l.im > 0.0).unwrap().0;
     assert!((l - want).norm() < 1e-12);
@@ -130,7 +130,7 @@ fn eigen_matches_analytic_cases() {
             -1.0, 2.0, 0.5, 3.0, 0.0, -0.2, 1.0, 0.0, 0.0, 0.0, 0.4, 2.0, 0.0, 0.0, 0.0, -3.0,
         ],
     );
-    let ev = linear::eigen(&t);
+    let ev = linear::eigen(&t).unwrap();
     let mut re: Vec<f64> = ev.iter().map(|(l, _)| l.re).collect();
     re.sort_by(f64::total_cmp);
     assert_eq!(re.len(), 4);
@@ -218,6 +218,7 @@ fn modes_keep_their_identity_across_speed() {
         ] {
             let mut want: Vec<Complex<f64>> =
                 linear::eigen(&DMatrix::from_column_slice(4, 4, block.as_slice()))
+                    .unwrap()
                     .into_iter()
                     .map(|(l, _)| l)
                     .collect();
@@ -286,7 +287,7 @@ fn bode_matches_first_and_second_order_closed_forms() {
     let mut b = Mat8x5::zeros();
     b[(0, 0)] = k;
     let lm = with_a_b(a, b);
-    let (mag, ph) = linear::bode(&lm, 0, 0, &freqs);
+    let (mag, ph) = linear::bode(&lm, 0, 0, &freqs).unwrap();
     for (i, w) in freqs.iter().enumerate() {
         let g = k / (w * w + a0 * a0).sqrt();
         assert!((mag[i] - 20.0 * g.log10()).abs() < 1e-9);
@@ -302,7 +303,7 @@ fn bode_matches_first_and_second_order_closed_forms() {
     let mut b = Mat8x5::zeros();
     b[(1, 1)] = wn * wn;
     let lm = with_a_b(a, b);
-    let (mag, ph) = linear::bode(&lm, 1, 0, &freqs);
+    let (mag, ph) = linear::bode(&lm, 1, 0, &freqs).unwrap();
     for (i, w) in freqs.iter().enumerate() {
         let g = Complex::new(wn * wn, 0.0) / Complex::new(wn * wn - w * w, 2.0 * z * wn * w);
         assert!((mag[i] - 20.0 * g.norm().log10()).abs() < 1e-9);

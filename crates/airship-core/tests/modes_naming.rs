@@ -184,6 +184,7 @@ fn item09_hand_made_blocks_get_the_names_of_their_eigenvalues_and_eigenvectors()
             10.0,
             15.0,
         )
+        .expect("a finite block")
     };
     // Normal structure: -0.05 (u), -1 (w), -0.05 +- 0.4975j (q, theta).
     let ms = lon(-0.05, -1.0, 0.1, 0.25);
@@ -230,7 +231,7 @@ fn item09_hand_made_blocks_get_the_names_of_their_eigenvalues_and_eigenvectors()
     assert_eq!(lon(-0.05, -1.0, -0.1, 0.25)[2].stability, Unstable);
 
     // Lateral [v p r phi]: v -0.05, r -1, roll pendulum on (p, phi).
-    let lat = |a: Mat4| modes::block_modes(&a, Block::Lateral, 10.0, 15.0);
+    let lat = |a: Mat4| modes::block_modes(&a, Block::Lateral, 10.0, 15.0).expect("a finite block");
     assert_eq!(
         summary(&lat(block(-0.05, 2, -1.0, 1, 3, 0.1, 0.8))),
         [

@@ -92,3 +92,66 @@ fn schedule_at_a_nan_time_underflowed() {
         assert_eq!(scheduled(&sch, t).elevator_rad, want, "t = {t}");
     }
 }
+
+#[test]
+fn eigen_analysis_of_a_nan_matrix_did_not_refuse_it() {
+    // A NaN or infinite entry went into the eigenvalue iteration (which cannot converge on it) and
+    // came back as NaN eigenvalues or a hang; a non-square matrix panicked. Each is now refused,
+    // naming the entry.
+    use airship_core::linear::{self, LinearError};
+    use nalgebra::DMatrix;
+    let mut a = DMatrix::<f64>::identity(4, 4);
+    a[(2, 1)] = f64::NAN;
+    assert!(matches!(
+        linear::eigen(&a),
+        Err(LinearError::NonFinite { row: 2, col: 1, .. })
+    ));
+    a[(2, 1)] = f64::INFINITY;
+    assert!(linear::eigen_bases(&a).is_err());
+    assert!(matches!(
+        linear::eigen(&DMatrix::<f64>::zeros(3, 4)),
+        Err(LinearError::NotSquare { rows: 3, cols: 4 })
+    ));
+    // The same through the mode namer.
+    let mut b = linear::Mat4::identity() * -1.0;
+    b[(0, 3)] = f64::NAN;
+    assert!(modes::block_modes(&b, modes::Block::Longitudinal, 10.0, 15.0).is_err());
+    // A finite matrix still works: diag(-1, -2) has eigenvalues -1 and -2.
+    let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.0, -2.0]));
+    let mut ev: Vec<f64> = linear::eigen(&d).unwrap().iter().map(|e| e.0.re).collect();
+    ev.sort_by(f64::total_cmp);
+    assert_eq!(ev, [-2.0, -1.0]);
+}
+
+#[test]
+fn bode_and_jacobian_indexed_past_their_arguments() {
+    // bode(lm, 7, 0, ..) indexed B's 8th column (there are 5 inputs) and panicked; jacobian with
+    // fewer steps than variables indexed past them. Both are refused.
+    use airship_core::linear::{self, LinearError};
+    let m = common::skyship();
+    let tr = airship_core::trim::trim(&m, &airship_core::trim::TrimRequest::level(&m, 10.0))
+        .expect("trims at 10 m/s");
+    let lm = linear::linearize(&m, &tr, linear::RELATIVE_STEP);
+    let w = [0.1, 1.0];
+    assert!(matches!(
+        linear::bode(&lm, 7, 0, &w),
+        Err(LinearError::NoSuchInput { index: 7 })
+    ));
+    assert!(matches!(
+        linear::bode(&lm, 0, 8, &w),
+        Err(LinearError::NoSuchOutput { index: 8 })
+    ));
+    assert!(linear::bode(&lm, 0, 0, &w).is_ok());
+    let f = |x: &[f64]| vec![x[0] * x[0]];
+    assert!(matches!(
+        linear::jacobian(f, &[1.0, 2.0], &[1e-5], &[f64::NEG_INFINITY; 2]),
+        Err(LinearError::Lengths {
+            expected: 2,
+            got: 1,
+            ..
+        })
+    ));
+    // A function whose output length changes between evaluations.
+    let g = |x: &[f64]| vec![0.0; if x[0] > 1.0 { 2 } else { 1 }];
+    assert!(linear::jacobian(g, &[1.0], &[1e-3], &[f64::NEG_INFINITY]).is_err());
+}

@@ -230,7 +230,7 @@ pub fn modes_cmd(
             "block_coupling": [s.coupling.0, s.coupling.1],
             "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
-        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": crate::commands::flight::trim_error(&e.trim)})).collect::<Vec<_>>(),
+        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.trim().map_or_else(|| e.message(), crate::commands::flight::trim_error)})).collect::<Vec<_>>(),
         "files": files_json(&files),
     });
     emit(as_json, &v, || {
@@ -598,7 +598,8 @@ pub fn bode_cmd(
     let (i, o) = (input_index(input)?, state_index(output)?);
     let (lm, extra) = linear_at(m, speed)?;
     let freqs = linear::log_grid(w.0, w.1, w.2);
-    let (mag, ph) = linear::bode(&lm, i, o, &freqs);
+    let (mag, ph) = linear::bode(&lm, i, o, &freqs)
+        .map_err(|e| Failure::Input(format!("bode: {e}; nothing written")))?;
     if mag.iter().all(|x| *x == f64::NEG_INFINITY) {
         return Err(Failure::Input(format!(
             "bode: {input} has no effect on {output} at {} (the transfer function is zero at every frequency); nothing written",
