@@ -3,7 +3,8 @@
 //! rigid-body inertial, added-mass coupling (Munk), steady-wind added-mass correction, hull
 //! viscous crossflow, hull axial drag, thrust (all thrusters), the external (trim aid) force; then,
 //! four fins at a time in file order, their flows, each fin's axial drag and flap, each fin's
-//! normal force and induced force on the hull; then gravity and buoyancy. The order puts what
+//! normal force and induced force on the hull; then gravity and buoyancy; then the extra drag
+//! bodies (`body_drag`, only for vehicles that have them). The order puts what
 //! needs the least of the state first: the fins' incidences take longest, the renormalised attitude
 //! arrives last. (`Terms::named` lists the same terms grouped by kind.)
 //!
@@ -115,6 +116,8 @@ pub struct Terms {
     pub control_surfaces: Wrench,
     pub thrust: Wrench,
     pub external: Wrench,
+    /// The extra drag bodies (`[[drag_bodies]]`), all together.
+    pub body_drag: Wrench,
 }
 
 impl Terms {
@@ -135,12 +138,13 @@ impl Terms {
             ("control_surfaces", self.control_surfaces),
             ("thrust", self.thrust),
             ("external", self.external),
+            ("body_drag", self.body_drag),
         ]
         .into_iter()
     }
 
     pub fn total(&self) -> Wrench {
-        self.gravity
+        let t = self.gravity
             + self.buoyancy
             + self.inertial
             + self.added_mass_coupling
@@ -152,7 +156,14 @@ impl Terms {
             + self.axial_drag_fins
             + self.control_surfaces
             + self.thrust
-            + self.external
+            + self.external;
+        // Added only when present, so a vehicle without drag bodies sums exactly as before (a
+        // -0 component stays -0).
+        if self.body_drag == Wrench::ZERO {
+            t
+        } else {
+            t + self.body_drag
+        }
     }
 }
 
@@ -173,6 +184,7 @@ pub enum Term {
     ControlSurfaces,
     Thrust,
     External,
+    BodyDrag,
 }
 
 /// Where [`Model::evaluate`] puts each term's wrench.
@@ -208,6 +220,7 @@ impl TermSink for Terms {
             Term::ControlSurfaces => &mut self.control_surfaces,
             Term::Thrust => &mut self.thrust,
             Term::External => &mut self.external,
+            Term::BodyDrag => &mut self.body_drag,
         };
         *f += w;
     }
@@ -328,19 +341,32 @@ impl Model {
         )
     }
 
-    /// Total thrust wrench of every thruster (they usually share one vectoring range, so the last
-    /// sine and cosine are reused).
+    /// Total thrust wrench of every plain thruster, the ones that depend only on the thrust and
+    /// vectoring commands ([`crate::terms::thrust::Thruster::is_plain`]; the others are in
+    /// [`Model::state_thrust_wrench`]). They usually share one vectoring range, so the last sine
+    /// and cosine are reused.
     pub fn thrust_wrench(&self, thrust_n: f64, vectoring_rad: f64) -> Wrench {
         let mut last_mu = f64::NAN;
         let mut sc = (0.0, 1.0);
         let mut w = Wrench::ZERO;
-        for th in &self.thrusters {
+        for th in self.thrusters.iter().filter(|t| t.is_plain()) {
             let mu = th.vector_angle(vectoring_rad);
             if mu != last_mu {
                 sc = crate::fastmath::sin_cos(mu);
                 last_mu = mu;
             }
             w += th.eval_with(thrust_n, sc);
+        }
+        w
+    }
+
+    /// Total thrust wrench of the thrusters that depend on the state or on commands other than
+    /// thrust and vectoring (airspeed table, fade, rudder drive, own vectoring), at the CV's air
+    /// motion. Zero for a vehicle without such thrusters.
+    pub fn state_thrust_wrench(&self, u: &Inputs, air: &AirMotion) -> Wrench {
+        let mut w = Wrench::ZERO;
+        for th in self.thrusters.iter().filter(|t| !t.is_plain()) {
+            w += th.eval_at(u, air);
         }
         w
     }
@@ -433,6 +459,10 @@ impl Model {
             axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
         );
         sink.add(Term::Thrust, thrust);
+        if self.state_thrust {
+            // Not cached: these thrusters depend on the airspeed (or on the surfaces' commands).
+            sink.add(Term::Thrust, self.state_thrust_wrench(u, &air));
+        }
         sink.add(Term::External, u.external);
         let uniform = env.is_uniform();
         // Flows first, a few fins at a time: their arctangents are independent and overlap. The
@@ -523,6 +553,27 @@ impl Model {
                 gravity::accelerating_air_buoyancy(rho, self.hull.volume_m3, &air_accel_b);
         }
         sink.add(Term::Buoyancy, buoyancy);
+        if !self.drag_bodies.is_empty() {
+            // Appended last, so vehicles without drag bodies sum exactly as before. Air that is
+            // not uniform is sampled at each body's point, as at each fin.
+            let mut w = Wrench::ZERO;
+            for b in &self.drag_bodies {
+                w += if uniform {
+                    b.eval(rho, &air)
+                } else {
+                    let p = s.position_ned_m + s.attitude.transform_vector(&b.position_m);
+                    let here = env.air(&p, t);
+                    b.eval(
+                        here.density_kg_m3,
+                        &AirMotion {
+                            v_air: s.velocity_m_s - to_body(&here.wind_ned_m_s),
+                            omega: s.omega_rad_s,
+                        },
+                    )
+                };
+            }
+            sink.add(Term::BodyDrag, w);
+        }
         rho
     }
 

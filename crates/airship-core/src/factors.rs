@@ -150,6 +150,22 @@ pub fn flap_tau(cf_over_c: f64) -> f64 {
     1.0 - (th - th.sin()) / std::f64::consts::PI
 }
 
+/// Flap-span factor K_b of a flap from the fin root over the fraction `f` (0..1] of a trapezoidal
+/// fin's span with taper ratio `taper` = tip chord / root chord: the flapped share of the fin's
+/// area, K_b = f (2 - (1 - taper) f) / (1 + taper).
+///
+/// This is the area-ratio estimate of the span factor: the flapped lift increment scaled by
+/// S_flapped/S_ref, as in Raymer, "Aircraft Design: A Conceptual Approach" (flapped-area ratio of
+/// the high-lift increment) and as DATCOM Sec. 6.1.5.1 / Roskam Part VI Sec. 8.1 chart the span
+/// factor K_b (their lifting-surface chart, not digitised here, runs slightly above the area
+/// ratio for an inboard flap). Exactly 1 at f = 1, 0 as f -> 0, increasing in f for any taper >= 0.
+pub fn flap_span_factor(f: f64, taper: f64) -> f64 {
+    if f == 1.0 {
+        return 1.0;
+    }
+    f * (2.0 - (1.0 - taper) * f) / (1.0 + taper)
+}
+
 /// dCm(1/4)/dCL of a flap deflection, Eq. (27) with the minus sign (see docs/model.md):
 /// -(2 sin th_f - sin 2 th_f) / (8 (pi - th_f + sin th_f)).
 pub fn flap_dcm_dcl(cf_over_c: f64) -> f64 {

@@ -10,6 +10,7 @@ use crate::terms::control_surface::{Flap, SurfaceCommands};
 use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
+use crate::terms::body_drag::DragBody;
 use crate::terms::thrust::Thruster;
 use crate::vehicle::{show, FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -77,6 +78,10 @@ pub struct Model {
     /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
     pub(crate) fin_batches: Vec<Option<FinBatch>>,
     pub(crate) thrusters: Vec<Thruster>,
+    /// Whether any thruster depends on the state (airspeed table, fade, rudder drive, own
+    /// vectoring): those are evaluated at every state, the plain ones kept in the cache.
+    pub(crate) state_thrust: bool,
+    pub(crate) drag_bodies: Vec<DragBody>,
     /// This model's identity (unique per `Model::new`), so a [`crate::ControlCache`] filled
     /// for another model is never reused for this one.
     pub(crate) id: u64,
@@ -381,9 +386,19 @@ impl Model {
                 let flap = fs.control.as_ref().map(|c| {
                     let tau = factors::flap_tau(c.chord_ratio);
                     let k3d = factors::flap_k3d(tau, geom.effective_aspect_ratio);
-                    let s_mid = 0.5 * (geom.s_root_m + geom.s_tip_m);
+                    let f = c.span_fraction;
+                    // Flap-span factor K_b: the flapped share of the fin's area (1 for a
+                    // full-span flap, exactly, so full-span flaps are unchanged).
+                    let kb = factors::flap_span_factor(f, fs.tip_chord_m / fs.root_chord_m);
+                    // The lift acts at mid-span of the flapped part, at its local chord.
+                    let (s_mid, chord) = if f == 1.0 {
+                        (0.5 * (geom.s_root_m + geom.s_tip_m), geom.mid_chord_m)
+                    } else {
+                        let s = geom.s_root_m + 0.5 * f * (geom.s_tip_m - geom.s_root_m);
+                        (s, geom.chord(s))
+                    };
                     let dcm = factors::flap_dcm_dcl(c.chord_ratio);
-                    let station = geom.le_station(s_mid) + (0.25 - dcm) * geom.mid_chord_m;
+                    let station = geom.le_station(s_mid) + (0.25 - dcm) * chord;
                     Flap::new(
                         SurfaceCommands {
                             elevator: c.elevator_gain,
@@ -391,11 +406,12 @@ impl Model {
                             aileron: c.aileron_gain,
                         },
                         c.max_deflection_deg.to_radians(),
-                        kappa * geom.section_lift_slope * tau * k3d,
+                        kappa * geom.section_lift_slope * tau * k3d * kb,
                         tau,
                         k3d,
                         EtaDCurve::new(ae.flap_eta_d, c.chord_ratio),
-                        1.7 * c.chord_ratio.powf(1.38) * c.chord_ratio,
+                        // S_f/S_FA of Eq. (26): c_f/c over the flapped share K_b of the fin.
+                        1.7 * c.chord_ratio.powf(1.38) * c.chord_ratio * kb,
                         geom.area_m2,
                         geom.normal,
                         Vector3::new(hull.x_of(station), 0.0, 0.0) + s_mid * geom.span_dir,
@@ -508,6 +524,11 @@ impl Model {
                 .collect(),
             fins,
             thrusters: spec.thrusters.iter().map(Thruster::new).collect(),
+            state_thrust: spec
+                .thrusters
+                .iter()
+                .any(|t| !Thruster::new(t).is_plain()),
+            drag_bodies: spec.drag_bodies.iter().map(DragBody::new).collect(),
             hull,
         })
     }
@@ -601,6 +622,10 @@ impl Model {
     /// The thrusters, in file order.
     pub fn thrusters(&self) -> &[Thruster] {
         &self.thrusters
+    }
+    /// The extra drag bodies (`[[drag_bodies]]`), in file order.
+    pub fn drag_bodies(&self) -> &[DragBody] {
+        &self.drag_bodies
     }
 
     /// The same vehicle in air of another density: every density-dependent quantity (M_A, M + M_A

@@ -182,14 +182,18 @@ pub fn bounds(m: &Model, v: TrimVar) -> (f64, f64) {
         TrimVar::Alpha | TrimVar::Beta | TrimVar::Theta | TrimVar::Phi => (-FRAC_PI_2, FRAC_PI_2),
         TrimVar::Thrust => (0.0, thrust_limit(m)),
         TrimVar::Vectoring => {
+            // Only the thrusters the shared vectoring command turns (a rudder-driven thruster or
+            // one vectored by the elevator has its own).
             let lo = m
                 .thrusters
                 .iter()
+                .filter(|t| t.takes_shared_vectoring())
                 .map(|t| t.vector_min_rad)
                 .fold(f64::INFINITY, f64::min);
             let hi = m
                 .thrusters
                 .iter()
+                .filter(|t| t.takes_shared_vectoring())
                 .map(|t| t.vector_max_rad)
                 .fold(f64::NEG_INFINITY, f64::max);
             if lo <= hi {

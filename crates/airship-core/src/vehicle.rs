@@ -21,6 +21,10 @@ pub struct VehicleSpec {
     #[serde(default)]
     pub thrusters: Vec<ThrusterSpec>,
     pub aerodynamics: AeroSpec,
+    /// Extra quadratic drag of bodies the hull and fin terms do not model (gondola, engine pods,
+    /// landing gear), each at its own point.
+    #[serde(default)]
+    pub drag_bodies: Vec<DragBodySpec>,
     pub environment: EnvironmentSpec,
 }
 
@@ -76,7 +80,11 @@ pub struct FinSpec {
     pub control: Option<ControlSurfaceSpec>,
 }
 
-/// A plain flap on the fin's trailing edge, over the fin's whole span.
+fn one() -> f64 {
+    1.0
+}
+
+/// A plain flap on the fin's trailing edge, from the fin's root over `span_fraction` of its span.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSurfaceSpec {
@@ -94,6 +102,11 @@ pub struct ControlSurfaceSpec {
     pub rudder_gain: f64,
     #[serde(default)]
     pub aileron_gain: f64,
+    /// Flapped fraction of the fin's exposed span, from the root outwards (0 < f <= 1, default 1
+    /// = the whole span). Scales the flap's lift and drag by the flap-span factor K_b
+    /// (docs/model.md, "Partial-span flaps").
+    #[serde(default = "one")]
+    pub span_fraction: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -133,21 +146,108 @@ pub struct InertiaSpec {
     pub iyz: f64,
 }
 
+/// What drives a thruster's thrust.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThrustCommand {
+    /// `share` of the thrust command (N), clamped to 0..the available maximum.
+    #[default]
+    Thrust,
+    /// The rudder command: a lateral thruster whose line is the body y axis, full thrust
+    /// (`max_thrust_n`) at `rudder_full_deg`, proportional below, pushing so that a positive
+    /// rudder yaws the nose left as the rudder does (to starboard aft of the CV, to port ahead).
+    Rudder,
+}
+
+/// Which command sets a thruster's vectoring angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VectoringSource {
+    /// The vectoring command (`Inputs::vectoring_rad`), shared by every such thruster.
+    #[default]
+    Shared,
+    /// The elevator command times `vectoring_gain`: a thruster that swivels on its own, with
+    /// the pitch control (e.g. an aft swivelling propeller), not with the shared vectoring.
+    Elevator,
+}
+
+/// The plane the thrust line turns in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VectorPlane {
+    /// About the body y axis: direction (cos mu, 0, -sin mu), positive tilts the thrust upwards.
+    #[default]
+    Pitch,
+    /// About the body z axis: direction (cos mu, sin mu, 0), positive turns the thrust to
+    /// starboard.
+    Yaw,
+}
+
+/// The thrust available at an airspeed, as a fraction of `max_thrust_n`: linear between points,
+/// held at the ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustTable {
+    /// Axial airspeed at the thruster (m/s, body x component of the air-relative velocity at its
+    /// position), strictly increasing.
+    pub airspeed_m_s: Vec<f64>,
+    /// Available thrust over `max_thrust_n` (0..1) at each airspeed.
+    pub max_thrust_fraction: Vec<f64>,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ThrusterSpec {
     pub name: String,
     /// Position in the body frame (m from the CV).
     pub position_m: [f64; 3],
+    /// The largest thrust (N); with `thrust_vs_airspeed`, the ceiling the table's fractions scale.
     pub max_thrust_n: f64,
-    /// Fraction of the `thrust` command this thruster delivers (the shares usually sum to 1).
+    /// What drives the thrust (default the thrust command).
+    #[serde(default)]
+    pub command: ThrustCommand,
+    /// Fraction of the `thrust` command this thruster delivers. The shares of the thrusters on
+    /// the thrust command must sum to 1; a rudder-driven thruster has none (0).
+    #[serde(default)]
     pub share: f64,
-    /// Vectoring range (deg): the thrust line turns about the body y axis, 0 = along +x,
-    /// positive = tilted upwards (thrust gains a -z component).
+    /// Vectoring range (deg): the thrust line turns in `vector_plane`, 0 = along +x (in the
+    /// pitch plane positive = tilted upwards, the thrust gains a -z component).
     #[serde(default)]
     pub vector_min_deg: f64,
     #[serde(default)]
     pub vector_max_deg: f64,
+    /// Which command sets the vectoring angle (default the shared vectoring command).
+    #[serde(default)]
+    pub vectoring: VectoringSource,
+    /// With `vectoring = "elevator"`: rad of vectoring per rad of elevator (default 1).
+    #[serde(default)]
+    pub vectoring_gain: Option<f64>,
+    /// The plane the thrust line turns in (default pitch).
+    #[serde(default)]
+    pub vector_plane: VectorPlane,
+    /// Available thrust against airspeed; absent = `max_thrust_n` at every airspeed.
+    #[serde(default)]
+    pub thrust_vs_airspeed: Option<ThrustTable>,
+    /// With `command = "rudder"`: the rudder command (deg) that gives full thrust.
+    #[serde(default)]
+    pub rudder_full_deg: Option<f64>,
+    /// Airspeed fade (m/s, the CV's airspeed): full thrust up to `fade_start_m_s`, falling
+    /// linearly to none at `fade_end_m_s` and above. Both or neither.
+    #[serde(default)]
+    pub fade_start_m_s: Option<f64>,
+    #[serde(default)]
+    pub fade_end_m_s: Option<f64>,
+}
+
+/// A body whose drag the hull and fin terms leave out, as a drag area at a point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragBodySpec {
+    pub name: String,
+    /// Where the drag acts (body frame, m from the CV).
+    pub position_m: [f64; 3],
+    /// C_D S (m^2): drag coefficient times its reference area, on the air speed at the point.
+    pub cd_area_m2: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -405,6 +505,16 @@ impl VehicleSpec {
                 finite(&p("control.elevator_gain"), c.elevator_gain)?;
                 finite(&p("control.rudder_gain"), c.rudder_gain)?;
                 finite(&p("control.aileron_gain"), c.aileron_gain)?;
+                positive(&p("control.span_fraction"), c.span_fraction)?;
+                if c.span_fraction > 1.0 {
+                    return Err(err(
+                        p("control.span_fraction"),
+                        format!(
+                            "must lie in (0, 1] (the flapped fraction of the span), got {}",
+                            show(c.span_fraction)
+                        ),
+                    ));
+                }
             }
         }
         let m = &self.mass;
@@ -463,6 +573,138 @@ impl VehicleSpec {
                     ),
                 ));
             }
+            match (t.vectoring, t.vectoring_gain) {
+                (VectoringSource::Elevator, Some(g)) => {
+                    finite(&p("vectoring_gain"), g)?;
+                }
+                (VectoringSource::Shared, Some(_)) => {
+                    return Err(err(
+                        p("vectoring_gain"),
+                        "applies only with vectoring = \"elevator\" (the shared vectoring \
+                         command acts with gain 1)",
+                    ))
+                }
+                _ => {}
+            }
+            if let Some(tab) = &t.thrust_vs_airspeed {
+                let (xs, ys) = (&tab.airspeed_m_s, &tab.max_thrust_fraction);
+                if xs.is_empty() || xs.len() != ys.len() {
+                    return Err(err(
+                        p("thrust_vs_airspeed"),
+                        "airspeed_m_s and max_thrust_fraction must have the same length, at least 1",
+                    ));
+                }
+                increasing(&p("thrust_vs_airspeed.airspeed_m_s"), xs)?;
+                for (j, y) in ys.iter().enumerate() {
+                    in_range(
+                        &p(&format!("thrust_vs_airspeed.max_thrust_fraction[{j}]")),
+                        *y,
+                        0.0,
+                        1.0,
+                    )?;
+                }
+            }
+            match (t.fade_start_m_s, t.fade_end_m_s) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    non_negative(&p("fade_start_m_s"), a)?;
+                    finite(&p("fade_end_m_s"), b)?;
+                    if b <= a {
+                        return Err(err(
+                            p("fade_end_m_s"),
+                            format!(
+                                "fade_end_m_s ({}) must be above fade_start_m_s ({})",
+                                show(b),
+                                show(a)
+                            ),
+                        ));
+                    }
+                }
+                (Some(_), None) => {
+                    return Err(err(p("fade_end_m_s"), "missing: give both fade speeds or neither"))
+                }
+                (None, Some(_)) => {
+                    return Err(err(
+                        p("fade_start_m_s"),
+                        "missing: give both fade speeds or neither",
+                    ))
+                }
+            }
+            match t.command {
+                ThrustCommand::Thrust => {
+                    if t.rudder_full_deg.is_some() {
+                        return Err(err(
+                            p("rudder_full_deg"),
+                            "applies only with command = \"rudder\"",
+                        ));
+                    }
+                }
+                ThrustCommand::Rudder => {
+                    if t.share != 0.0 {
+                        return Err(err(
+                            p("share"),
+                            "a rudder-driven thruster takes no share of the thrust command",
+                        ));
+                    }
+                    match t.rudder_full_deg {
+                        Some(d) => {
+                            positive(&p("rudder_full_deg"), d)?;
+                            in_range(&p("rudder_full_deg"), d, 0.0, 90.0)?;
+                        }
+                        None => {
+                            return Err(err(
+                                p("rudder_full_deg"),
+                                "missing: a rudder-driven thruster needs the rudder command (deg) \
+                                 that gives full thrust",
+                            ))
+                        }
+                    }
+                    if t.vector_min_deg != 0.0
+                        || t.vector_max_deg != 0.0
+                        || t.vectoring != VectoringSource::Shared
+                        || t.vector_plane != VectorPlane::Pitch
+                    {
+                        return Err(err(
+                            p("command"),
+                            "a rudder-driven thruster's line is the body y axis: it takes no \
+                             vectoring (vector_min_deg, vector_max_deg, vectoring, vector_plane)",
+                        ));
+                    }
+                    if t.position_m[0] == 0.0 {
+                        return Err(err(
+                            p("position_m[0]"),
+                            "a rudder-driven thruster at the CV's station gives no yaw moment; \
+                             place it ahead of or behind the CV",
+                        ));
+                    }
+                }
+            }
+        }
+        // The thrust command is the total thrust (N): the shares that split it must add up to the
+        // whole, or the trim's thrust, the limits and the plots would all misstate it.
+        let on_thrust: Vec<usize> = (0..self.thrusters.len())
+            .filter(|&i| self.thrusters[i].command == ThrustCommand::Thrust)
+            .collect();
+        if let Some(&last) = on_thrust.last() {
+            let sum: f64 = on_thrust.iter().map(|&i| self.thrusters[i].share).sum();
+            if (sum - 1.0).abs() > 1e-6 {
+                return Err(err(
+                    format!("thrusters[{last}].share"),
+                    format!(
+                        "the shares of the thrusters on the thrust command sum to {}; they must sum \
+                         to 1 (within 1e-6): each is the fraction of the total thrust command that \
+                         thruster delivers",
+                        show(sum)
+                    ),
+                ));
+            }
+        }
+        for (i, b) in self.drag_bodies.iter().enumerate() {
+            let p = |k: &str| format!("drag_bodies[{i}].{k}");
+            for (k, v) in b.position_m.iter().enumerate() {
+                finite(&p(&format!("position_m[{k}]")), *v)?;
+            }
+            non_negative(&p("cd_area_m2"), b.cd_area_m2)?;
         }
         let ae = &self.aerodynamics;
         non_negative(

@@ -158,6 +158,7 @@ fn flapped(roll: f64, elev: f64, rud: f64, ail: f64) -> FinSpec {
         elevator_gain: elev,
         rudder_gain: rud,
         aileron_gain: ail,
+        span_fraction: 1.0,
     });
     f
 }

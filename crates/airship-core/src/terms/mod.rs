@@ -3,6 +3,7 @@
 
 pub mod added_mass;
 pub mod axial_drag;
+pub mod body_drag;
 pub mod control_surface;
 pub mod fin_downwash;
 pub mod fin_normal;
