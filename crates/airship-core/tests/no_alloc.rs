@@ -74,6 +74,22 @@ fn derivative_path_allocates_nothing() {
     });
     assert_eq!(n, 0, "allocations on the derivative path");
 
+    // The same with every state-dependent addition: airspeed-table and elevator-vectored thrust,
+    // a rudder-driven thruster with its fade, a drag body.
+    let nt = airship_core::Model::new(&common::nt_like_spec()).unwrap();
+    let mut nt_cache = ControlCache::new(&nt);
+    let n = allocations_in(|| {
+        for k in 0..100 {
+            u.rudder_rad = 0.002 * k as f64;
+            u.thrust_n = 6000.0 + k as f64;
+            std::hint::black_box(nt.derivative(&s, &u));
+            std::hint::black_box(nt.derivative_cached(&s, &u, &mut nt_cache));
+            std::hint::black_box(nt.total_wrench(&s, &u));
+            std::hint::black_box(nt.terms(&s, &u));
+        }
+    });
+    assert_eq!(n, 0, "allocations on the derivative path (state-dependent thrust, drag bodies)");
+
     // A whole flight allocates a fixed amount up front (the integrator's cache), not per step.
     let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();
     let plan = InputPlan {

@@ -7,11 +7,11 @@ mod common;
 
 use airship_core::factors;
 use airship_core::trim::{self, TrimVar};
-use airship_core::vehicle::{DragBodySpec, ThrusterSpec};
+use airship_core::vehicle::ThrusterSpec;
 use airship_core::{ControlCache, Inputs, Model, State, VehicleSpec, Wrench};
 use nalgebra::{UnitQuaternion, Vector3};
 
-const KT: f64 = 0.514_444_444_444_444_4; // m/s per knot (1852 m / 3600 s, exact by definition)
+use common::KT;
 
 fn thruster(text: &str) -> ThrusterSpec {
     toml::from_str(text).expect("thruster parses")
@@ -26,44 +26,8 @@ fn state(v: [f64; 3], w: [f64; 3]) -> State {
     }
 }
 
-/// The Skyship-500 rearranged like a Zeppelin NT's propulsion: the two side ducts vectored
-/// together by the shared command, an aft propeller that swivels with the elevator, and a
-/// lateral tail thruster on the rudder fading from 5 kt to 35 kt (JSBSim's ZLT-NT). The numbers
-/// (thrusts, positions, shares) are ESTIMATES for the tests, not the NT's data.
 fn nt_like() -> VehicleSpec {
-    let mut s = common::skyship_spec();
-    s.thrusters[0].share = 0.35;
-    s.thrusters[1].share = 0.35;
-    s.thrusters.push(thruster(
-        r#"name = "aft"
-position_m = [-25.0, 0.0, 0.0]
-max_thrust_n = 4000.0
-share = 0.3
-vector_min_deg = 0.0
-vector_max_deg = 90.0
-vectoring = "elevator"
-vectoring_gain = 2.0
-thrust_vs_airspeed = { airspeed_m_s = [0.0, 20.0], max_thrust_fraction = [1.0, 0.5] }
-"#,
-    ));
-    s.thrusters.push(thruster(&format!(
-        r#"name = "lateral"
-position_m = [-25.0, 0.0, 0.0]
-max_thrust_n = 1000.0
-command = "rudder"
-rudder_full_deg = 20.0
-fade_start_m_s = {}
-fade_end_m_s = {}
-"#,
-        5.0 * KT,
-        35.0 * KT
-    )));
-    s.drag_bodies.push(DragBodySpec {
-        name: "gondola".into(),
-        position_m: [2.0, 0.0, 7.0],
-        cd_area_m2: 3.0,
-    });
-    s
+    common::nt_like_spec()
 }
 
 fn refused(s: &VehicleSpec) -> airship_core::SpecError {

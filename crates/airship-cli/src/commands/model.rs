@@ -37,7 +37,14 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         .thrusters()
         .iter()
         .map(|t| json!({"name": t.name, "position_m": t.position_m.as_slice(), "max_thrust_n": t.max_thrust_n,
-            "share": t.share, "vector_min_deg": t.vector_min_rad.to_degrees(), "vector_max_deg": t.vector_max_rad.to_degrees()}))
+            "share": t.share, "vector_min_deg": t.vector_min_rad.to_degrees(), "vector_max_deg": t.vector_max_rad.to_degrees(),
+            "command": t.command, "vectoring": t.vectoring, "vector_plane": t.vector_plane,
+            "airspeed_dependent": t.airspeed_table.is_some() || t.fade_m_s.is_some()}))
+        .collect();
+    let drag_bodies: Vec<Value> = m
+        .drag_bodies()
+        .iter()
+        .map(|b| json!({"name": b.name, "position_m": b.position_m.as_slice(), "cd_area_m2": b.cd_area_m2}))
         .collect();
     let j = m.inertia_cv();
     let v = json!({
@@ -74,6 +81,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         },
         "fins": fins,
         "thrusters": thrusters,
+        "drag_bodies": drag_bodies,
     });
     emit(as_json, &v, || {
         let mut s = format!("{} — {}\n", spec.name, spec.description);
@@ -121,6 +129,14 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
                 t.position_m.as_slice(),
                 t.max_thrust_n,
                 t.share
+            );
+        }
+        for b in m.drag_bodies() {
+            s += &format!(
+                "drag     {:10} at {:?} m, C_D S {} m^2\n",
+                b.name,
+                b.position_m.as_slice(),
+                b.cd_area_m2
             );
         }
         s += &format!(
