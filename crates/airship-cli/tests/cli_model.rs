@@ -163,3 +163,41 @@ fn unreadable_file_and_bad_arguments_exit_2() {
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty() && err.contains("above 150 m/s, outside the model"));
 }
+
+#[test]
+fn thrust_shares_that_do_not_sum_to_one_are_refused_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("shares.toml");
+    std::fs::write(&p, SKYSHIP.replacen("share = 0.5", "share = 0.4", 1)).unwrap();
+    let (code, out, err) = airship(&["vehicle", p.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    // The shares 0.4 + 0.5 = 0.9.
+    for e in ["thrusters[1].share", "sum to 0.9", "must sum to 1"] {
+        assert!(err.contains(e), "expected `{e}` in: {err}");
+    }
+}
+
+#[test]
+fn a_drag_body_is_a_new_term_of_forces_and_listed_by_vehicle() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("gondola.toml");
+    let text = format!(
+        "{SKYSHIP}\n[[drag_bodies]]\nname = \"gondola\"\nposition_m = [0.0, 0.0, 7.0]\ncd_area_m2 = 2.0\n"
+    );
+    std::fs::write(&p, text).unwrap();
+    let path = p.to_str().unwrap();
+    let v = json(&["forces", path, "--speed", "10", "--json"]);
+    // Closed form at 10 m/s head-on, rho 1.225: 1/2 rho V^2 C_D S = 0.5 * 1.225 * 100 * 2 =
+    // 122.5 N against +x, at r = (0, 0, 7): M = r x F = (0, 7 * -122.5, 0).
+    let f = v["terms"]["body_drag"]["force_n"][0].as_f64().unwrap();
+    let my = v["terms"]["body_drag"]["moment_n_m"][1].as_f64().unwrap();
+    assert!((f + 122.5).abs() < 1e-9, "{f}");
+    assert!((my + 857.5).abs() < 1e-9, "{my}");
+    let w = json(&["vehicle", path, "--json"]);
+    assert_eq!(w["drag_bodies"][0]["name"], "gondola");
+    assert_eq!(w["drag_bodies"][0]["cd_area_m2"], 2.0);
+    // Without drag bodies the term is there and zero.
+    let plain = json(&["forces", "--speed", "10", "--json"]);
+    assert_eq!(plain["terms"]["body_drag"]["force_n"][0], 0.0);
+}

@@ -6,11 +6,11 @@ use crate::factors::{self, EtaDCurve, LambFactors};
 use crate::fin::FinGeometry;
 use crate::hull::Hull;
 use crate::terms::added_mass::{self, Blocks};
+use crate::terms::body_drag::DragBody;
 use crate::terms::control_surface::{Flap, SurfaceCommands};
 use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
-use crate::terms::body_drag::DragBody;
 use crate::terms::thrust::Thruster;
 use crate::vehicle::{show, FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -524,10 +524,7 @@ impl Model {
                 .collect(),
             fins,
             thrusters: spec.thrusters.iter().map(Thruster::new).collect(),
-            state_thrust: spec
-                .thrusters
-                .iter()
-                .any(|t| !Thruster::new(t).is_plain()),
+            state_thrust: spec.thrusters.iter().any(|t| !Thruster::new(t).is_plain()),
             drag_bodies: spec.drag_bodies.iter().map(DragBody::new).collect(),
             hull,
         })

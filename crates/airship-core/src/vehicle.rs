@@ -621,7 +621,10 @@ impl VehicleSpec {
                     }
                 }
                 (Some(_), None) => {
-                    return Err(err(p("fade_end_m_s"), "missing: give both fade speeds or neither"))
+                    return Err(err(
+                        p("fade_end_m_s"),
+                        "missing: give both fade speeds or neither",
+                    ))
                 }
                 (None, Some(_)) => {
                     return Err(err(

@@ -88,7 +88,10 @@ fn derivative_path_allocates_nothing() {
             std::hint::black_box(nt.terms(&s, &u));
         }
     });
-    assert_eq!(n, 0, "allocations on the derivative path (state-dependent thrust, drag bodies)");
+    assert_eq!(
+        n, 0,
+        "allocations on the derivative path (state-dependent thrust, drag bodies)"
+    );
 
     // A whole flight allocates a fixed amount up front (the integrator's cache), not per step.
     let tr = trim::trim(&m, &TrimRequest::level(&m, 12.86)).unwrap();

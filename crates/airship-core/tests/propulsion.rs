@@ -62,14 +62,31 @@ fn thrust_shares_must_sum_to_one() {
     assert_eq!(refused(&s).field, "thrusters[3].share");
 }
 
+type Edit = dyn Fn(&mut VehicleSpec);
+
 #[test]
 fn new_thruster_fields_are_checked_by_name() {
-    let cases: [(&dyn Fn(&mut VehicleSpec), &str); 7] = [
-        (&|s| s.thrusters[3].rudder_full_deg = None, "thrusters[3].rudder_full_deg"),
-        (&|s| s.thrusters[3].rudder_full_deg = Some(0.0), "thrusters[3].rudder_full_deg"),
-        (&|s| s.thrusters[3].vector_max_deg = 10.0, "thrusters[3].command"),
-        (&|s| s.thrusters[3].fade_end_m_s = Some(1.0), "thrusters[3].fade_end_m_s"),
-        (&|s| s.thrusters[3].fade_start_m_s = None, "thrusters[3].fade_start_m_s"),
+    let cases: [(&Edit, &str); 7] = [
+        (
+            &|s| s.thrusters[3].rudder_full_deg = None,
+            "thrusters[3].rudder_full_deg",
+        ),
+        (
+            &|s| s.thrusters[3].rudder_full_deg = Some(0.0),
+            "thrusters[3].rudder_full_deg",
+        ),
+        (
+            &|s| s.thrusters[3].vector_max_deg = 10.0,
+            "thrusters[3].command",
+        ),
+        (
+            &|s| s.thrusters[3].fade_end_m_s = Some(1.0),
+            "thrusters[3].fade_end_m_s",
+        ),
+        (
+            &|s| s.thrusters[3].fade_start_m_s = None,
+            "thrusters[3].fade_start_m_s",
+        ),
         (
             &|s| {
                 s.thrusters[2]
@@ -80,7 +97,10 @@ fn new_thruster_fields_are_checked_by_name() {
             },
             "thrusters[2].thrust_vs_airspeed.max_thrust_fraction[1]",
         ),
-        (&|s| s.thrusters[0].vectoring_gain = Some(2.0), "thrusters[0].vectoring_gain"),
+        (
+            &|s| s.thrusters[0].vectoring_gain = Some(2.0),
+            "thrusters[0].vectoring_gain",
+        ),
     ];
     for (edit, field) in cases {
         let mut s = nt_like();
@@ -246,12 +266,22 @@ fn rudder_thruster_is_proportional_and_fades_from_5_to_35_kt() {
         assert!((w.moment.z + 25.0 * fy).abs() < 1e-8);
     }
     // The fade (JSBSim ZLT-NT: full at 5 kt, none at 35 kt) on the CV's airspeed, any direction.
-    for (kt, factor) in [(3.0, 1.0), (5.0, 1.0), (20.0, 0.5), (27.5, 0.25), (35.0, 0.0), (50.0, 0.0)]
-    {
+    for (kt, factor) in [
+        (3.0, 1.0),
+        (5.0, 1.0),
+        (20.0, 0.5),
+        (27.5, 0.25),
+        (35.0, 0.0),
+        (50.0, 0.0),
+    ] {
         let v = kt * KT;
         let s = state([v * 0.6, v * 0.8, 0.0], [0.0; 3]);
         let w = lateral_thrust(&s, d);
-        assert!((w.force.y - 1000.0 * factor).abs() < 1e-9, "{kt} kt: {}", w.force.y);
+        assert!(
+            (w.force.y - 1000.0 * factor).abs() < 1e-9,
+            "{kt} kt: {}",
+            w.force.y
+        );
     }
     // The same sense as the rudder's own flaps: both yaw the nose left (M_z < 0) for a positive
     // rudder at speed.
