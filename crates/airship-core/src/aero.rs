@@ -21,11 +21,18 @@ pub fn air_velocity(speed_m_s: f64, alpha_rad: f64, beta_rad: f64) -> Vector3<f6
 /// [`air_velocity`]; zero angles at zero airspeed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirData {
+    /// Airspeed |v_air| (m/s), >= 0.
     pub airspeed_m_s: f64,
+    /// Angle of attack atan2(w, u) (rad), positive with the air coming from below (w > 0);
+    /// in (-pi, pi].
     pub alpha_rad: f64,
+    /// Sideslip asin(v / V) (rad), positive with the air coming from starboard (v > 0);
+    /// in [-pi/2, pi/2], zero at zero airspeed.
     pub beta_rad: f64,
 }
 
+/// [`AirData`] of state `s` in the model's steady wind: the CV's air-relative velocity in body
+/// axes, v - R^T w_wind, resolved into airspeed, angle of attack and sideslip.
 pub fn air_data(m: &Model, s: &State) -> AirData {
     let air = s.velocity_m_s - m.wind_body(s);
     let v = air.norm();

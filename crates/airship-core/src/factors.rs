@@ -286,6 +286,9 @@ pub struct EtaDCurve {
 const ETA_D_STEP_DEG: f64 = 0.5;
 
 impl EtaDCurve {
+    /// Builds the eta_d curve (Fig. 10) of a flap with chord ratio `cf_over_c` (c_f/c) from the
+    /// chosen chart: Roskam's interpolated in c_f/c (clamped to its range), or Raymer's, which
+    /// does not depend on c_f/c.
     pub fn new(source: EtaDSource, cf_over_c: f64) -> Self {
         let (deg, val): (Vec<f64>, Vec<f64>) = match source {
             EtaDSource::Roskam => {

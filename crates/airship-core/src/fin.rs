@@ -38,22 +38,38 @@ fn chordwise_points(spec: &ChordwiseSpec) -> Vec<(f64, f64)> {
 /// Spanwise quadrature panels (5 points each).
 const SPAN_PANELS: usize = 8;
 
+/// One fin's planform and its geometry-only integrals, computed once at load: a flat trapezoid in
+/// the plane through the centreline at roll angle Phi_F (Eqs. 16-22). Stations are distances from
+/// the nose (eps); points are in body axes, m from the CV.
 #[derive(Debug, Clone)]
 pub struct FinGeometry {
+    /// The fin's name from the vehicle file.
     pub name: String,
+    /// Roll position Phi_F (rad) from the body's downward z axis towards starboard: 0 lower,
+    /// pi/2 starboard, pi upper, 3 pi/2 port.
     pub roll_angle_rad: f64,
+    /// Unit normal n = (0, cos Phi_F, -sin Phi_F), body axes: the direction of a positive normal
+    /// force F_NF (Eq. 19) and of a positive flap's force.
     pub normal: Vector3<f64>,
+    /// Unit span direction e_s = (0, sin Phi_F, cos Phi_F), body axes, from root to tip.
     pub span_dir: Vector3<f64>,
-    /// Root and tip distance from the centreline (m).
+    /// Root distance from the centreline, R_root: the hull radius at the root chord's
+    /// mid-station (m).
     pub s_root_m: f64,
+    /// Tip distance from the centreline, R_root + span (m).
     pub s_tip_m: f64,
+    /// Station of the root chord's leading edge (m from the nose).
     pub root_le_station_m: f64,
     tan_le_sweep: f64,
+    /// Root chord (m).
     pub root_chord_m: f64,
+    /// Tip chord (m).
     pub tip_chord_m: f64,
+    /// Exposed planform area (root + tip chord) span / 2 (m^2).
     pub area_m2: f64,
     /// Exposed panel reflected in the hull surface: 2 span^2 / area.
     pub effective_aspect_ratio: f64,
+    /// Sweep of the half-chord line (rad, positive with the tip further aft), used in Eq. (17).
     pub half_chord_sweep_rad: f64,
     /// Section lift slope int dDeltaCp/dalpha dxi (2 pi for the flat plate).
     pub section_lift_slope: f64,
@@ -61,13 +77,16 @@ pub struct FinGeometry {
     pub reference_point_m: Vector3<f64>,
     /// Chord at mid-span (m).
     pub mid_chord_m: f64,
-    /// Eq. (20) integrals of dDeltaCp/dalpha (1 + R^2/s^2) over the planform: plain (m^2),
-    /// times body x (m^3), times s (m^3).
+    /// Eq. (20) integral I0 of dDeltaCp/dalpha (1 + R^2/s^2) over the planform (m^2).
     pub int_0: f64,
+    /// The same integral weighted by body x, I_x (m^3): the pitch/yaw moment arm of the normal
+    /// force about the CV.
     pub int_x: f64,
+    /// The same integral weighted by s, I_s (m^3): the roll moment arm of the normal force.
     pub int_s: f64,
-    /// First and last station covered by the fin.
+    /// First station covered by the fin (m from the nose; the leading edge at root or tip).
     pub station_start_m: f64,
+    /// Last station covered by the fin (m from the nose; the trailing edge at root or tip).
     pub station_end_m: f64,
     /// Quadrature of the planform: (station, s, weight incl. chord, dDeltaCp/dalpha and (1+R^2/s^2)).
     planform: Vec<(f64, f64, f64)>,

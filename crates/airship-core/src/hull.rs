@@ -14,7 +14,9 @@ pub enum ProfileSpec {
     /// a fraction of the maximum radius. Interpolated by a monotone cubic (Fritsch-Carlson PCHIP),
     /// so it is smooth (C1) and does not overshoot between points.
     Table {
+        /// Stations eps/L: at least 3, strictly increasing, from exactly 0 (nose) to 1 (tail).
         x_over_l: Vec<f64>,
+        /// Local radius R/R_max at each station, in [0, 1] with largest value 1.
         r_over_rmax: Vec<f64>,
     },
 }
@@ -34,6 +36,8 @@ pub struct Pchip {
 }
 
 impl Pchip {
+    /// Interpolant through the points (x[i], y[i]); x strictly increasing, at least two points.
+    /// Node slopes by Fritsch-Carlson (harmonic mean, zero at local extrema).
     pub fn new(x: &[f64], y: &[f64]) -> Self {
         let n = x.len();
         let h: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
@@ -119,9 +123,12 @@ impl ProfileSpec {
 /// Resolved hull: the profile plus its geometry-only integrals.
 #[derive(Debug, Clone)]
 pub struct Hull {
+    /// Overall length L, nose to tail along the centreline (m).
     pub length_m: f64,
+    /// Maximum diameter D = 2 R_max (m).
     pub max_diameter_m: f64,
     profile: Profile,
+    /// Enclosed volume V = int S deps of the actual profile (m^3).
     pub volume_m3: f64,
     /// Centre of volume, distance from the nose (eps_m of the paper: the body frame sits here).
     pub cv_from_nose_m: f64,

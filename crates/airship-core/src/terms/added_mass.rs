@@ -100,13 +100,18 @@ pub fn fin_matrix(
 /// The 3x3 blocks of an added-mass matrix (Eq. 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Blocks {
+    /// Translational block, force per linear acceleration (rows and columns u v w; kg).
     pub m11: Matrix3<f64>,
+    /// Force per angular acceleration (rows u v w, columns p q r; kg m).
     pub m12: Matrix3<f64>,
+    /// Moment about the CV per linear acceleration (rows p q r, columns u v w; kg m).
     pub m21: Matrix3<f64>,
+    /// Rotational block, moment per angular acceleration (rows and columns p q r; kg m^2).
     pub m22: Matrix3<f64>,
 }
 
 impl Blocks {
+    /// Splits a 6x6 matrix in u v w p q r order into its four 3x3 blocks.
     pub fn of(m: &Matrix6<f64>) -> Blocks {
         Blocks {
             m11: m.fixed_view::<3, 3>(0, 0).into_owned(),

@@ -15,13 +15,18 @@ use crate::fin::FinGeometry;
 use crate::hull::Hull;
 use crate::quad;
 
+/// The geometry of one fin's induced hull force (Eqs. 21-22), reduced to two integrals at load.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DownwashGeometry {
+    /// I_H = -int g S' deps (m^2): the induced force is 2 I_H c n, c the fin's lift scale.
     pub int_h_m2: f64,
+    /// I_Hx = -int g (S' x - S) deps (m^3), x body x of the station: the induced moment about
+    /// the CV is 2 I_Hx c e_s.
     pub int_hx_m3: f64,
 }
 
 impl DownwashGeometry {
+    /// Integrates Eq. (22)'s kernel along the hull for this fin (Gauss quadrature, nose to tail).
     /// For a tail-leading geometry ([`FinGeometry::tail_leading`]) Eq. (21)'s derivative is taken
     /// downstream, towards the nose, which flips the sign of both integrals.
     pub fn new(fin: &FinGeometry, hull: &Hull) -> Self {
@@ -48,6 +53,8 @@ impl DownwashGeometry {
         }
     }
 
+    /// The force and moment about the CV this fin's downwash induces on the hull (Eq. 21), body
+    /// axes, for the fin's flow `f`.
     pub fn eval(&self, fin: &FinAero, f: &FinFlow) -> Wrench {
         self.unit(fin) * fin.lift_scale(f)
     }

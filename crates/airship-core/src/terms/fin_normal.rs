@@ -16,8 +16,11 @@ use nalgebra::Vector3;
 /// The flow a fin sees, computed once per evaluation and shared by every fin-related term.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FinFlow {
-    /// Axial and normal air-relative velocity at the reference point (m/s).
+    /// Axial (body x) velocity of the fin's reference point relative to the air (m/s); negative
+    /// when the tail leads.
     pub u: f64,
+    /// Velocity of the reference point relative to the air along the fin normal n (m/s); the
+    /// normal force opposes it.
     pub v_n: f64,
     /// Dynamic pressure rho (u^2 + v_n^2) / 2 (Pa).
     pub q0: f64,
@@ -27,11 +30,15 @@ pub struct FinFlow {
     pub alpha: f64,
 }
 
+/// One fin's aerodynamic model (Eqs. 16-20, its share of Eq. 23), with the wrenches that depend
+/// only on geometry precomputed.
 #[derive(Debug, Clone)]
 pub struct FinAero {
+    /// The planform and its integrals (the tail-leading mirror image for reverse flow).
     pub geom: FinGeometry,
     /// C_L_alpha / C_l_alpha of Eq. (17).
     pub lift_slope_ratio: f64,
+    /// Stall angle (rad, > 0): |alpha_F| is clamped to it.
     pub stall_rad: f64,
     /// tan(stall_rad): beyond |v_n| > tan(stall) |u_F| the incidence is clamped without an atan.
     pub tan_stall: f64,
@@ -46,6 +53,8 @@ pub struct FinAero {
 }
 
 impl FinAero {
+    /// Builds the fin from its geometry, C_L_alpha/C_l_alpha (Eq. 17), stall angle (rad) and
+    /// C_DF0 times its share of S_F (m^2).
     pub fn new(
         geom: FinGeometry,
         lift_slope_ratio: f64,
@@ -68,6 +77,8 @@ impl FinAero {
         }
     }
 
+    /// The flow at the fin's reference point for air density `rho` (kg/m^3) and the body's
+    /// air-relative motion: u, v_n, q0 and alpha_F = atan2(v_n, |u|) clamped at stall (Eq. 18).
     #[inline]
     pub fn flow(&self, rho: f64, air: &AirMotion) -> FinFlow {
         let (r, v, w) = (&self.geom.reference_point_m, &air.v_air, &air.omega);

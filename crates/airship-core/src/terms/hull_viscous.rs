@@ -23,15 +23,18 @@ use nalgebra::Vector3;
 /// The stations and integrals of Eqs. (11) and (14) for one direction of the axial flow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrossflowStations {
-    /// eps0 (m from the nose) and its body x.
+    /// eps0, the station where the crossflow construction starts (m from the nose).
     pub eps0_m: f64,
+    /// Body x of eps0 (m, positive forward of the CV): where the local velocity u_V, v_V, w_V is
+    /// taken.
     pub x0_m: f64,
-    /// int dS/deps deps (m^2) and the same times x (m^3) over the part of the hull downstream of
-    /// eps0.
+    /// B = int dS/deps deps (m^2) over the part of the hull downstream of eps0.
     pub int_ds: f64,
+    /// B_x = int dS/deps x deps (m^3), x body x, over the same part.
     pub int_ds_x: f64,
-    /// int 2R deps (m^2) and the same times x (m^3) over the same part.
+    /// A = int 2R deps (m^2), the planform area of the same part.
     pub int_2r: f64,
+    /// A_x = int 2R x deps (m^3), x body x, over the same part.
     pub int_2r_x: f64,
 }
 
@@ -76,9 +79,13 @@ pub struct CrossflowGeometry {
     pub forward: CrossflowStations,
     /// The tail-leading construction (u < 0): the mirror image of the paper's.
     pub reverse: CrossflowStations,
-    /// k2 - k1 (Lamb), eta and C_DC.
+    /// k2 - k1 of Lamb's factors (Eq. 8) at the hull's fineness ratio: the potential-flow part
+    /// of Eq. (11).
     pub k2_minus_k1: f64,
+    /// Crossflow efficiency eta (Fig. 6), Jorgensen's at the hull's L/D unless overridden.
     pub eta: f64,
+    /// Crossflow drag coefficient C_DC of a circular cylinder section (Eq. 11), from the vehicle
+    /// file (1.2 subcritical).
     pub cdc: f64,
 }
 

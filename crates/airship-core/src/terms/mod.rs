@@ -17,11 +17,15 @@ use serde::Serialize;
 /// A force (N) and a moment about the CV (N m), body axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Wrench {
+    /// Force (N), body axes (x forward, y starboard, z down).
     pub force: Vector3<f64>,
+    /// Moment about the CV (N m), body axes; positive by the right-hand rule (roll right wing
+    /// down, pitch nose up, yaw nose right).
     pub moment: Vector3<f64>,
 }
 
 impl Wrench {
+    /// No force and no moment.
     pub const ZERO: Wrench = Wrench {
         force: Vector3::new(0.0, 0.0, 0.0),
         moment: Vector3::new(0.0, 0.0, 0.0),
@@ -36,6 +40,8 @@ impl Wrench {
         }
     }
 
+    /// The six components in the order of Eq. (1)'s right-hand side:
+    /// (F_x, F_y, F_z, M_x, M_y, M_z).
     #[inline]
     pub fn to_vector(&self) -> Vector6<f64> {
         Vector6::new(
@@ -48,6 +54,7 @@ impl Wrench {
         )
     }
 
+    /// The inverse of [`Wrench::to_vector`]: (F_x, F_y, F_z, M_x, M_y, M_z) to a wrench.
     pub fn from_vector(v: &Vector6<f64>) -> Wrench {
         Wrench {
             force: Vector3::new(v[0], v[1], v[2]),
@@ -55,6 +62,7 @@ impl Wrench {
         }
     }
 
+    /// True when all six components are finite (no NaN or infinity).
     pub fn is_finite(&self) -> bool {
         self.force
             .iter()
@@ -108,7 +116,10 @@ impl std::ops::AddAssign for Wrench {
 /// rates, both in body axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirMotion {
+    /// Velocity of the CV relative to the air (m/s), body axes: the inertial velocity less the
+    /// air's (wind) velocity.
     pub v_air: Vector3<f64>,
+    /// Body rates (p, q, r) (rad/s), body axes.
     pub omega: Vector3<f64>,
 }
 
