@@ -8,32 +8,50 @@ use nalgebra::{Complex, DMatrix, DVector, SMatrix, UnitQuaternion, Vector3};
 
 /// The paper's state order X = [u, w, q, theta, v, p, r, phi] (Eq. 28).
 pub const STATES: [&str; 8] = ["u", "w", "q", "theta", "v", "p", "r", "phi"];
+/// SI unit of each entry of [`STATES`].
 pub const STATE_UNITS: [&str; 8] = ["m/s", "m/s", "rad/s", "rad", "m/s", "rad/s", "rad/s", "rad"];
+/// The input order U: elevator (positive trailing edge down), rudder (positive trailing edge
+/// left), aileron (differential command), total thrust, vectoring (positive tilts thrust up).
 pub const INPUTS: [&str; 5] = ["elevator", "rudder", "aileron", "thrust", "vectoring"];
+/// SI unit of each entry of [`INPUTS`].
 pub const INPUT_UNITS: [&str; 5] = ["rad", "rad", "rad", "N", "rad"];
 
+/// An 8x8 matrix over the states X in [`STATES`] order (A, C).
 pub type Mat8 = SMatrix<f64, 8, 8>;
+/// An 8x5 matrix: rows the states in [`STATES`] order, columns the inputs in [`INPUTS`] order
+/// (B, D).
 pub type Mat8x5 = SMatrix<f64, 8, 5>;
+/// A 4x4 block of A: longitudinal (u, w, q, theta) or lateral (v, p, r, phi).
 pub type Mat4 = SMatrix<f64, 4, 4>;
 
 /// A linear model dX/dt = A X + B U, y = C X + D U about a trim, with names and units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearModel {
+    /// State matrix dF/dX (Eq. 28) at the trim; entry (i, j) in units of X_i per second per unit
+    /// of X_j ([`STATE_UNITS`]). u, v, w are the CV's inertial velocity in body axes.
     pub a: Mat8,
+    /// Input matrix dF/dU at the trim; entry (i, j) in units of X_i per second per unit of U_j
+    /// ([`INPUT_UNITS`]).
     pub b: Mat8x5,
     /// Outputs are the states themselves: C = I, D = 0.
     pub c: Mat8,
+    /// Feedthrough matrix, zero.
     pub d: Mat8x5,
+    /// The trim the model is linearised about (X and U are deviations from it).
     pub trim: TrimResult,
-    /// Central-difference steps used for each state and input.
+    /// Central-difference step used for each state, in [`STATES`] order and [`STATE_UNITS`].
     pub state_steps: [f64; 8],
+    /// Difference step used for each input, in [`INPUTS`] order and [`INPUT_UNITS`] (a forward
+    /// difference for thrust within one step of zero, where the model clamps).
     pub input_steps: [f64; 5],
 }
 
 impl LinearModel {
+    /// The longitudinal block of A (Eq. 31): rows and columns u, w, q, theta.
     pub fn a_long(&self) -> Mat4 {
         self.a.fixed_view::<4, 4>(0, 0).into_owned()
     }
+    /// The lateral block of A (Eq. 31): rows and columns v, p, r, phi.
     pub fn a_lat(&self) -> Mat4 {
         self.a.fixed_view::<4, 4>(4, 4).into_owned()
     }
@@ -93,18 +111,39 @@ pub(crate) fn f(m: &Model, x: &[f64; 8], u: &[f64; 5], base: &Inputs, psi: f64) 
 #[non_exhaustive]
 pub enum LinearError {
     /// An eigen-analysis of a matrix that is not square.
-    NotSquare { rows: usize, cols: usize },
+    NotSquare {
+        /// Number of rows of the matrix.
+        rows: usize,
+        /// Number of columns of the matrix.
+        cols: usize,
+    },
     /// A matrix entry that is NaN or infinite (the eigenvalue iteration would not converge).
-    NonFinite { row: usize, col: usize, value: f64 },
+    NonFinite {
+        /// Row of the first such entry (0-based, column by column).
+        row: usize,
+        /// Column of the first such entry (0-based).
+        col: usize,
+        /// The offending value (NaN or +-infinity).
+        value: f64,
+    },
     /// An input index beyond [`INPUTS`].
-    NoSuchInput { index: usize },
+    NoSuchInput {
+        /// The requested input index (0-based); valid ones are 0..INPUTS.len().
+        index: usize,
+    },
     /// An output index beyond [`STATES`] (the outputs are the states).
-    NoSuchOutput { index: usize },
+    NoSuchOutput {
+        /// The requested output index (0-based); valid ones are 0..STATES.len().
+        index: usize,
+    },
     /// Arguments whose lengths disagree (the point, the steps, the bounds, or a function's
     /// output from one evaluation to the next).
     Lengths {
+        /// Which argument has the wrong length, in words ("the steps", ...).
         what: &'static str,
+        /// The length it should have.
         expected: usize,
+        /// The length it has.
         got: usize,
     },
 }

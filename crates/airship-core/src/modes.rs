@@ -42,13 +42,17 @@ use crate::model::Model;
 use crate::trim::{self, TrimError, TrimResult, TrimVar};
 use nalgebra::{Complex, DMatrix, DVector};
 
+/// One of the two 4x4 blocks of A that Eq. (31) decouples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Block {
+    /// States u, w, q, theta (A's rows and columns 0..4).
     Longitudinal,
+    /// States v, p, r, phi (A's rows and columns 4..8).
     Lateral,
 }
 
 impl Block {
+    /// The block's state names, in A's order.
     pub fn states(&self) -> [&'static str; 4] {
         match self {
             Block::Longitudinal => ["u", "w", "q", "theta"],
@@ -63,6 +67,7 @@ impl Block {
             Block::Lateral => [0, 1, 1, 2],
         }
     }
+    /// "longitudinal" or "lateral".
     pub fn name(&self) -> &'static str {
         match self {
             Block::Longitudinal => "longitudinal",
@@ -72,11 +77,13 @@ impl Block {
 }
 
 /// The paper's names for the normal structure (two real roots and one pendulum pair per block).
+/// Longitudinal block, in [`LONG_FAMILIES`] order.
 pub const LONG_NAMES: [&str; 3] = [
     "surge subsidence",
     "heave-pitch subsidence",
     "pitch-incidence oscillation",
 ];
+/// The lateral counterpart of [`LONG_NAMES`].
 pub const LAT_NAMES: [&str; 3] = [
     "sideslip-yaw subsidence",
     "yaw-roll subsidence",
@@ -84,6 +91,7 @@ pub const LAT_NAMES: [&str; 3] = [
 ];
 /// Mode families of each block, the pendulum family last.
 pub const LONG_FAMILIES: [&str; 3] = ["surge", "heave-pitch", "pitch-incidence"];
+/// The lateral mode families, the pendulum (roll) last.
 pub const LAT_FAMILIES: [&str; 3] = ["sideslip-yaw", "yaw-roll", "roll"];
 
 /// Every name a mode can have: [family][kind], kinds subsidence, divergence, oscillation.
@@ -148,11 +156,15 @@ impl Block {
 /// come out neutral. The same figure as the zero-speed validation check.
 pub const NEUTRAL_TOLERANCE_1_S: f64 = 1e-5;
 
+/// A mode's stability from its eigenvalue's real part ([`Stability::of`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Stability {
+    /// Re(lambda) < -[`NEUTRAL_TOLERANCE_1_S`]: the mode decays.
     Stable,
+    /// |Re(lambda)| <= [`NEUTRAL_TOLERANCE_1_S`]: neither decays nor grows measurably.
     Neutral,
+    /// Re(lambda) > [`NEUTRAL_TOLERANCE_1_S`]: the mode grows.
     Unstable,
 }
 
@@ -167,6 +179,7 @@ impl Stability {
             Stability::Unstable
         }
     }
+    /// "stable", "neutral" or "unstable".
     pub fn name(&self) -> &'static str {
         match self {
             Stability::Stable => "stable",
@@ -176,22 +189,30 @@ impl Stability {
     }
 }
 
+/// One named mode of a block at one speed: a real root or a complex pair of A_long or A_lat.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
     /// "<family> <kind>", e.g. "surge subsidence", "roll oscillation", "yaw-roll divergence".
     pub name: &'static str,
     /// The mode family (one of [`Block::families`]).
     pub family: &'static str,
+    /// Stable, neutral or unstable, from Re(lambda).
     pub stability: Stability,
+    /// The block (longitudinal or lateral) whose eigenvalue this is.
     pub block: Block,
     /// For a complex pair, the member with Im > 0.
     pub eigenvalue: Complex<f64>,
+    /// |lambda| (rad/s); for a real root its rate |Re lambda|.
     pub natural_frequency_rad_s: f64,
+    /// -Re(lambda)/|lambda|: in (-1, 1) for a pair, 1 for a stable and -1 for an unstable real
+    /// root, 0 at lambda = 0.
     pub damping_ratio: f64,
     /// -1/Re(lambda) (s); infinite for a neutral mode.
     pub time_constant_s: f64,
     /// Nondimensional eigenvector (block state order), scaled so `reference_state` is 1.
     pub eigenvector: [Complex<f64>; 4],
+    /// The state (one of [`Block::states`]) whose eigenvector component is scaled to 1: the
+    /// family's reference (u, w, q; v, r, phi), or the largest component if that one is zero.
     pub reference_state: &'static str,
     /// Similarity (norm of the projection of the unit nondimensional eigenvector) with the
     /// eigenspace of the same-named mode at the previous speed of the sweep, or of the same family
@@ -199,12 +220,16 @@ pub struct Mode {
     pub continuity: f64,
 }
 
+/// The linear analysis at one speed of a sweep: its level trim, linear model and named modes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedModes {
+    /// Requested airspeed of the level trim (m/s).
     pub speed_m_s: f64,
+    /// The level trim (with any fallback unknowns) the model is linearised about.
     pub trim: TrimResult,
     /// Unknowns the trim had to add to the plain level trim (see [`trim::level_with_fallback`]).
     pub trim_extra_unknowns: Vec<TrimVar>,
+    /// The linear model (Eq. 28) about `trim`.
     pub linear: LinearModel,
     /// Eq. (31) coupling measures (see [`LinearModel::coupling`]).
     pub coupling: (f64, f64),
@@ -577,7 +602,9 @@ fn named(
 /// A speed of a sweep that could not be analysed, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepError {
+    /// The speed that failed (m/s).
     pub speed_m_s: f64,
+    /// Why: the trim failed, or its linear model could not be analysed.
     pub reason: SweepReason,
 }
 

@@ -15,15 +15,22 @@ use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 /// Axes of an external trim aid (body axes, about the CV).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AidAxis {
+    /// Axial force along body x (N, positive forward).
     ForceX,
+    /// Side force along body y (N, positive to starboard).
     ForceY,
+    /// Normal force along body z (N, positive down).
     ForceZ,
+    /// Rolling moment about body x (N m, positive right wing down).
     MomentX,
+    /// Pitching moment about body y (N m, positive nose up).
     MomentY,
+    /// Yawing moment about body z (N m, positive nose right).
     MomentZ,
 }
 
 impl AidAxis {
+    /// The six axes in [`Wrench::to_vector`] order (forces x, y, z, then moments x, y, z).
     pub const ALL: [AidAxis; 6] = [
         AidAxis::ForceX,
         AidAxis::ForceY,
@@ -32,11 +39,13 @@ impl AidAxis {
         AidAxis::MomentY,
         AidAxis::MomentZ,
     ];
+    /// The aid's key, as printed and parsed: "force_x" ... "moment_z".
     pub fn name(&self) -> &'static str {
         [
             "force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z",
         ][self.index()]
     }
+    /// "N" for a force axis, "N m" for a moment axis.
     pub fn unit(&self) -> &'static str {
         if self.index() < 3 {
             "N"
@@ -44,9 +53,11 @@ impl AidAxis {
             "N m"
         }
     }
+    /// Position 0..6 in [`AidAxis::ALL`], i.e. the component of [`Wrench::to_vector`].
     pub fn index(&self) -> usize {
         AidAxis::ALL.iter().position(|a| a == self).unwrap()
     }
+    /// The axis whose [`AidAxis::name`] is `s` exactly, if any.
     pub fn parse(s: &str) -> Option<AidAxis> {
         AidAxis::ALL.iter().copied().find(|a| a.name() == s)
     }
@@ -56,16 +67,28 @@ impl AidAxis {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum TrimVar {
+    /// Angle of attack of the air-relative velocity, atan2(w, u) (rad).
     Alpha,
+    /// Sideslip of the air-relative velocity, asin(v / V) (rad).
     Beta,
+    /// Pitch attitude theta (rad, 3-2-1 Euler angles, nose up positive).
     Theta,
+    /// Roll attitude phi (rad, 3-2-1 Euler angles, right wing down positive).
     Phi,
+    /// Total thrust command (N), within 0..[`thrust_limit`].
     Thrust,
+    /// Thrust vectoring angle (rad, positive tilts the thrust upwards).
     Vectoring,
+    /// Elevator command (rad, positive trailing edge down: nose-down pitch).
     Elevator,
+    /// Rudder command (rad, positive trailing edge left: nose-left yaw).
     Rudder,
+    /// Aileron (differential) command (rad).
     Aileron,
+    /// Turn rate psi-dot about the NED down axis (rad/s, positive turning to starboard).
     TurnRate,
+    /// An explicit external force or moment on one body axis (N or N m), the paper's "control
+    /// force and moment"; reported with the result.
     Aid(AidAxis),
 }
 
@@ -79,7 +102,10 @@ pub struct TrimRequest {
     pub climb_rad: f64,
     /// Turn rate about the vertical (rad/s), unless TurnRate is free (then a starting guess).
     pub turn_rate_rad_s: f64,
+    /// Control inputs and external wrench: the values of those not free, the starting guess of
+    /// those that are.
     pub inputs: Inputs,
+    /// The unknowns to solve for, each kept within its [`bounds`].
     pub free: Vec<TrimVar>,
     /// Solver settings (defaults: [`TrimParams::default`]).
     pub params: TrimParams,
@@ -249,18 +275,29 @@ pub const EQUATIONS: [&str; 7] = [
     "flight path (climb angle)",
 ];
 
+/// A trim: the state and inputs at which the body accelerations vanish, with the trim angles.
+/// The heading psi is 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimResult {
+    /// Full state at trim: inertial CV velocity in body axes (air-relative plus the wind), body
+    /// rates R^T (0, 0, psi-dot), attitude from (phi, theta, 0), position at the NED origin.
     pub state: State,
+    /// Control inputs at trim, with any trim aid as the external wrench.
     pub inputs: Inputs,
+    /// Angle of attack of the air-relative velocity (rad).
     pub alpha_rad: f64,
+    /// Sideslip of the air-relative velocity (rad).
     pub beta_rad: f64,
+    /// Pitch attitude (rad); theta - alpha is the air-relative climb angle when phi and beta are 0.
     pub theta_rad: f64,
+    /// Roll attitude (rad, right wing down positive).
     pub phi_rad: f64,
+    /// Turn rate psi-dot about the NED down axis (rad/s, positive to starboard); 0 when straight.
     pub turn_rate_rad_s: f64,
     /// Scaled residuals of [`EQUATIONS`]: linear accelerations over g, angular accelerations times
     /// hull length over g, flight-path error in m/s over max(1, V).
     pub residual: [f64; 7],
+    /// Levenberg-Marquardt iterations of the solve that produced this result.
     pub iterations: usize,
 }
 
@@ -272,6 +309,8 @@ pub const PLAUSIBLE_ATTITUDE_RAD: f64 = std::f64::consts::FRAC_PI_4;
 pub const PLAUSIBLE_HULL_INCIDENCE_RAD: f64 = 0.35;
 
 impl TrimResult {
+    /// The largest |scaled residual| over [`EQUATIONS`] (accepted below
+    /// [`TrimParams::accept_residual`]).
     pub fn max_residual(&self) -> f64 {
         self.residual.iter().fold(0.0, |a, r| a.max(r.abs()))
     }
@@ -316,11 +355,14 @@ impl TrimResult {
     }
 }
 
+/// A trim that could not be found: the equation that does not close, and the best point reached.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimError {
     /// The equation that closes worst, and by how much (scaled).
     pub equation: &'static str,
+    /// That equation's |scaled residual| at the best point (infinite for a non-finite request).
     pub residual: f64,
+    /// The best point reached; for an implausible-only trim (`equation` "plausibility"), that trim.
     pub best: Box<TrimResult>,
     /// Set when every trim that closed was at an implausible attitude: why.
     pub reason: Option<String>,

@@ -5,9 +5,9 @@
 use super::Wrench;
 use nalgebra::{Matrix3, Vector3};
 
-/// Rigid-body inertial (d'Alembert) wrench of Eq. (3) about the CV, body axes: mass (kg), CG
-/// position r_g (m from the CV), inertia tensor J about the CV (kg m^2, positive-integral products),
-/// inertial CV velocity v (m/s) and body rates w (rad/s).
+/// Rigid-body inertial (d'Alembert) wrench of Eq. (3) about the CV, body axes, from the mass (kg),
+/// the CG position r_g (m from the CV), the inertia tensor J about the CV (kg m^2,
+/// positive-integral products), the inertial CV velocity v (m/s) and the body rates w (rad/s).
 #[inline]
 pub fn inertial(
     mass_kg: f64,
