@@ -7,6 +7,7 @@
 //! See docs/model.md for every term, its equation and sign convention.
 
 pub mod aero;
+pub mod autopilot;
 pub mod environment;
 pub mod eom;
 pub mod error;
