@@ -68,13 +68,19 @@ fn default_gains_stabilise_the_skyship_at_25_kt() {
 #[test]
 fn default_heading_hold_stabilises_the_small_fin_ship_on_the_linear_model() {
     // Open loop: the sideslip-yaw divergence of `airship modes` (+0.1475 1/s, quoted in the test
-    // vehicle's header); closed loop all stable, slowest -0.0352 1/s (docs/scenario-file.md).
+    // vehicle's header); closed loop all stable (docs/scenario-file.md): the slowest root is the
+    // longitudinal surge (-0.0178 1/s, which a heading hold does not touch), the slowest lateral
+    // one the heading root at -0.0352 1/s. Tolerance 1e-3 1/s as above.
     let m = small_fins();
     let lm = linear::linearize(&m, &trim25(&m), linear::RELATIVE_STEP);
     let open = closed_loop_eigenvalues(&lm, None, None, None);
     assert!((max_re(&open) - 0.1475).abs() < 1e-3, "{open:?}");
     let hdg = closed_loop_eigenvalues(&lm, None, None, Some(&HeadingHold::DEFAULT));
-    assert!((max_re(&hdg) + 0.0352).abs() < 1e-3, "{hdg:?}");
+    assert!((max_re(&hdg) + 0.0178).abs() < 1e-3, "{hdg:?}");
+    assert!(
+        hdg.iter().any(|c| (c.re + 0.0352).abs() < 1e-3 && c.im.abs() < 1e-9),
+        "{hdg:?}"
+    );
 }
 
 /// The shipped rudder_step scenario's inputs (scenarios/rudder_step.toml): rudder +10 deg at 5 s.
