@@ -680,3 +680,101 @@ fn analyse(m: &Model, trims: Vec<(f64, TrimResult, Vec<trim::TrimVar>)>) -> Vec<
     }
     out
 }
+
+/// One eigenvalue of the linearisation about an equilibrium (a trim or a steady turn).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquilibriumRoot {
+    /// 1/s.
+    pub eigenvalue: Complex<f64>,
+    pub stability: Stability,
+    /// The block whose states carry most of the nondimensional eigenvector (the paper's
+    /// Sec. VI.C scaling: velocities over u_e, rates over u_e / V^(1/3)); in a steady turn the
+    /// blocks couple, so this names where the mode mostly lives.
+    pub block: Block,
+}
+
+impl EquilibriumRoot {
+    /// Time (s) for an unstable mode's amplitude to double, ln 2 / Re; None unless unstable.
+    pub fn doubling_time_s(&self) -> Option<f64> {
+        (self.stability == Stability::Unstable).then(|| std::f64::consts::LN_2 / self.eigenvalue.re)
+    }
+}
+
+/// The stability of an equilibrium: every eigenvalue of its full 8 x 8 linearisation (Eq. 28;
+/// the full matrix, not the blocks of Eq. 31, because a steady turn couples them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquilibriumStability {
+    /// Sorted by real part, largest first; a complex pair as both members.
+    pub roots: Vec<EquilibriumRoot>,
+}
+
+impl EquilibriumStability {
+    /// Unstable if any root is; else neutral if any root is within [`NEUTRAL_TOLERANCE_1_S`] of
+    /// the imaginary axis; else stable.
+    pub fn verdict(&self) -> Stability {
+        let has = |s: Stability| self.roots.iter().any(|r| r.stability == s);
+        if has(Stability::Unstable) {
+            Stability::Unstable
+        } else if has(Stability::Neutral) {
+            Stability::Neutral
+        } else {
+            Stability::Stable
+        }
+    }
+
+    /// The unstable roots, one member (Im >= 0) of each complex pair, largest real part first.
+    pub fn unstable(&self) -> Vec<&EquilibriumRoot> {
+        self.roots
+            .iter()
+            .filter(|r| r.stability == Stability::Unstable && r.eigenvalue.im >= 0.0)
+            .collect()
+    }
+}
+
+/// Linearise about an equilibrium (`linear::linearize` at [`linear::RELATIVE_STEP`]) and classify
+/// its eigenvalues. None when the linearisation is not finite (no eigenvalues can be trusted).
+pub fn equilibrium_stability(m: &Model, eq: &TrimResult) -> Option<EquilibriumStability> {
+    let lm = linear::linearize(m, eq, linear::RELATIVE_STEP);
+    if !lm.a.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let a = DMatrix::from_fn(8, 8, |i, j| lm.a[(i, j)]);
+    let u_ref = eq.state.velocity_m_s.norm().max(1.0);
+    let l_ref = m.reference_length_m();
+    // Nondimensional scale of X = [u, w, q, theta, v, p, r, phi].
+    let scale = [
+        u_ref,
+        u_ref,
+        u_ref / l_ref,
+        1.0,
+        u_ref,
+        u_ref / l_ref,
+        u_ref / l_ref,
+        1.0,
+    ];
+    let mut roots: Vec<EquilibriumRoot> = linear::eigen(&a)
+        .into_iter()
+        .map(|(lambda, v)| {
+            let share = |r: std::ops::Range<usize>| -> f64 {
+                r.map(|i| (v[i] / scale[i]).norm_sqr()).sum()
+            };
+            let block = if share(0..4) >= share(4..8) {
+                Block::Longitudinal
+            } else {
+                Block::Lateral
+            };
+            EquilibriumRoot {
+                eigenvalue: lambda,
+                stability: Stability::of(lambda),
+                block,
+            }
+        })
+        .collect();
+    roots.sort_by(|x, y| {
+        y.eigenvalue
+            .re
+            .total_cmp(&x.eigenvalue.re)
+            .then(y.eigenvalue.im.total_cmp(&x.eigenvalue.im))
+    });
+    Some(EquilibriumStability { roots })
+}

@@ -8,6 +8,7 @@ use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
 use crate::units::SpeedArg;
 use airship_core::limits::{self, Saturation};
+use airship_core::modes;
 use airship_core::sim;
 use airship_core::trim::{self, TrimRequest, TrimResult, TrimVar, EQUATIONS};
 use airship_core::{Inputs, Model, State, VehicleSpec};
@@ -122,6 +123,74 @@ fn trim_json_with(r: &TrimResult, m: Option<&Model>) -> Value {
     })
 }
 
+/// The stability of an equilibrium as JSON (null when its linearisation is not finite): `verdict`
+/// ("stable", "neutral" or "unstable"), `stable` (verdict == stable), `eigenvalues` (all eight of
+/// the linearisation, 1/s, largest real part first, each with its `block` and `stability`) and
+/// `unstable` (one member of each unstable pair or real root, with `doubling_time_s` and
+/// `frequency_rad_s`, 0 for a real root).
+pub fn stability_json(st: Option<&modes::EquilibriumStability>) -> Value {
+    let Some(st) = st else {
+        return Value::Null;
+    };
+    json!({
+        "verdict": st.verdict().name(),
+        "stable": st.verdict() == modes::Stability::Stable,
+        "eigenvalues": st.roots.iter().map(|r| json!({
+            "re": num(r.eigenvalue.re), "im": num(r.eigenvalue.im),
+            "block": r.block.name(), "stability": r.stability.name(),
+        })).collect::<Vec<_>>(),
+        "unstable": st.unstable().iter().map(|r| json!({
+            "re": num(r.eigenvalue.re), "im": num(r.eigenvalue.im),
+            "block": r.block.name(),
+            "doubling_time_s": r.doubling_time_s().map(num).unwrap_or(Value::Null),
+            "frequency_rad_s": num(r.eigenvalue.im.abs()),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// One plain line on an equilibrium's stability, e.g. "unstable equilibrium: lateral mode with
+/// real part +0.1475 1/s (doubling time 4.7 s); a simulation will depart from it".
+pub fn stability_line(st: Option<&modes::EquilibriumStability>) -> String {
+    let Some(st) = st else {
+        return "stability unknown: the linearisation about this equilibrium is not finite".into();
+    };
+    match st.verdict() {
+        modes::Stability::Unstable => {
+            let parts: Vec<String> = st
+                .unstable()
+                .iter()
+                .map(|r| {
+                    let kind = if r.eigenvalue.im.abs() > 0.0 {
+                        format!(" oscillating at {:.4} rad/s", r.eigenvalue.im.abs())
+                    } else {
+                        String::new()
+                    };
+                    format!(
+                        "{} mode with real part {:+.4} 1/s{kind} (doubling time {:.3} s)",
+                        r.block.name(),
+                        r.eigenvalue.re,
+                        r.doubling_time_s().unwrap_or(f64::INFINITY)
+                    )
+                })
+                .collect();
+            format!(
+                "unstable equilibrium: {}; a simulation will depart from it",
+                parts.join(", ")
+            )
+        }
+        v => {
+            let slow = &st.roots[0];
+            format!(
+                "{} equilibrium: slowest eigenvalue {:+.4}{:+.4}j 1/s ({} block)",
+                v.name(),
+                slow.eigenvalue.re,
+                slow.eigenvalue.im.abs(),
+                slow.block.name()
+            )
+        }
+    }
+}
+
 pub fn trim_cmd(
     m: &Model,
     speed: f64,
@@ -151,7 +220,9 @@ pub fn trim_cmd(
         })?
     };
     report_trim(m, &format!("trim at {speed} m/s"), &r);
+    let stability = modes::equilibrium_stability(m, &r);
     let mut v = trim_json_checked(m, &r);
+    v["stability"] = stability_json(stability.as_ref());
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
@@ -179,6 +250,7 @@ pub fn trim_cmd(
         for (n, val) in EQUATIONS.iter().zip(r.residual) {
             s += &format!("  residual {n:28} {val:+.3e}\n");
         }
+        s += &format!("  {}\n", stability_line(stability.as_ref()));
         s
     });
     Ok(())
@@ -191,6 +263,8 @@ pub struct TurnPoint {
     pub rudder_deg: f64,
     pub saturated: bool,
     pub result: Result<TrimResult, String>,
+    /// The stability of the turn found (None without a turn, or with a non-finite linearisation).
+    pub stability: Option<modes::EquilibriumStability>,
 }
 
 impl TurnPoint {
@@ -239,6 +313,10 @@ pub fn turn_sweep(m: &Model, speed: f64, rudders_deg: &[f64]) -> Vec<TurnPoint> 
                 rudder_command_deg: d,
                 rudder_deg: applied_deg,
                 saturated,
+                stability: r
+                    .as_ref()
+                    .ok()
+                    .and_then(|t| modes::equilibrium_stability(m, t)),
                 result: r.map_err(|e| trim_error(&e)),
             }
         })
@@ -265,6 +343,7 @@ pub fn turn_json(speed: f64, pts: &[TurnPoint]) -> Value {
         "thrust_n": col(&|r| r.inputs.thrust_n),
         "elevator_deg": col(&|r| r.inputs.elevator_rad.to_degrees()),
         "trim_aids": pts.iter().map(|p| p.result.as_ref().map(|r| trim_json(r)["trim_aids"].clone()).unwrap_or(Value::Null)).collect::<Vec<_>>(),
+        "stability": pts.iter().map(|p| stability_json(p.stability.as_ref())).collect::<Vec<_>>(),
         "failed": pts.iter().filter_map(|p| p.result.as_ref().err().map(|e| json!({"rudder_command_deg": p.rudder_command_deg, "reason": e}))).collect::<Vec<_>>(),
     })
 }
@@ -418,6 +497,25 @@ pub fn turn_report(
             s += "* rudder beyond the flaps' limit, applied at the limit\n";
         }
         s += "radius - : straight flight (zero yaw rate)\n";
+        let found: Vec<&TurnPoint> = pts.iter().filter(|p| p.result.is_ok()).collect();
+        let departing: Vec<&&TurnPoint> = found
+            .iter()
+            .filter(|p| {
+                p.stability
+                    .as_ref()
+                    .is_none_or(|st| st.verdict() != modes::Stability::Stable)
+            })
+            .collect();
+        if departing.is_empty() {
+            s += "every turn found is a stable equilibrium (every eigenvalue of its linearisation has a negative real part)\n";
+        }
+        for p in departing {
+            s += &format!(
+                "rudder {:.2} deg: {}\n",
+                p.rudder_command_deg,
+                stability_line(p.stability.as_ref())
+            );
+        }
         s += &wrote(&files);
         s
     });
