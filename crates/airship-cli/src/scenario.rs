@@ -2,6 +2,7 @@
 //! See docs/scenario-file.md for every field.
 
 use crate::input::{self, InputError, Source};
+use airship_core::autopilot::{AltitudeHold, Autopilot, HeadingHold, SpeedPi};
 use airship_core::sim::{Command, InputPlan, Integrator, Schedule, Shape, Signal, SpeedHold};
 use airship_core::trim::{AidAxis, TrimVar};
 use serde::Deserialize;
@@ -53,6 +54,8 @@ pub struct ScenarioSpec {
     pub inputs: Vec<InputSpec>,
     pub schedule: Option<ScheduleSpec>,
     pub speed_hold: Option<SpeedHoldSpec>,
+    pub altitude_hold: Option<AltitudeHoldSpec>,
+    pub heading_hold: Option<HeadingHoldSpec>,
     pub turn_sweep: Option<TurnSweepSpec>,
 }
 
@@ -197,6 +200,79 @@ pub struct SpeedHoldSpec {
     pub gain_n_per_m_s: f64,
     /// Default: the trim speed.
     pub target_m_s: Option<f64>,
+    /// N of thrust per (m/s s) of integrated speed error; default 0 (the proportional hold).
+    pub integral_gain_n_per_m: Option<f64>,
+}
+
+/// PI altitude hold on the elevator (autopilot.rs); every gain defaults to
+/// [`AltitudeHold::DEFAULT`].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AltitudeHoldSpec {
+    /// Altitude (m, = -down); default the starting altitude.
+    pub target_m: Option<f64>,
+    pub gain_rad_per_m: Option<f64>,
+    pub integral_gain_rad_per_m_s: Option<f64>,
+    pub pitch_gain_rad_per_rad: Option<f64>,
+    pub pitch_rate_gain_rad_per_rad_s: Option<f64>,
+    /// The pitch held on target (deg); default the starting pitch.
+    pub pitch_ref_deg: Option<f64>,
+}
+
+/// PI heading hold on the rudder (autopilot.rs); every gain defaults to [`HeadingHold::DEFAULT`].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingHoldSpec {
+    /// Heading (deg from north, positive nose right); default the starting heading.
+    pub target_deg: Option<f64>,
+    pub gain_rad_per_rad: Option<f64>,
+    pub integral_gain_rad_per_rad_s: Option<f64>,
+    pub yaw_rate_gain_rad_per_rad_s: Option<f64>,
+}
+
+/// The holds a scenario asks for beyond the plan's proportional speed hold, checked; targets left
+/// None default to the starting state (see [`Scenario::autopilot`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Holds {
+    /// The speed hold with its integral gain, when `integral_gain_n_per_m` is given.
+    pub speed: Option<SpeedPi>,
+    pub altitude: Option<(AltitudeHold, Option<f64>, Option<f64>)>,
+    pub heading: Option<(HeadingHold, Option<f64>)>,
+}
+
+impl Holds {
+    pub fn any(&self) -> bool {
+        self.speed.is_some() || self.altitude.is_some() || self.heading.is_some()
+    }
+
+    /// The controller for a flight from `start` with `plan`'s inputs, when the scenario uses a
+    /// hold beyond the proportional speed hold (None: fly the plan itself, as before). Targets
+    /// not given are the starting altitude, pitch and heading.
+    pub fn autopilot(
+        &self,
+        plan: &InputPlan,
+        start: &airship_core::State,
+    ) -> Option<Autopilot> {
+        if !self.any() {
+            return None;
+        }
+        let (_, theta, psi) = start.euler();
+        let altitude = self.altitude.map(|(h, target, pitch)| AltitudeHold {
+            target_m: target.unwrap_or(-start.position_ned_m.z),
+            pitch_ref_rad: pitch.unwrap_or(theta),
+            ..h
+        });
+        let heading = self.heading.map(|(h, target)| HeadingHold {
+            target_rad: target.unwrap_or(psi),
+            ..h
+        });
+        Some(Autopilot::new(
+            plan.clone(),
+            self.speed,
+            altitude,
+            heading,
+        ))
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -217,6 +293,8 @@ pub struct Scenario {
     pub aids: Vec<TrimVar>,
     pub rudders_deg: Option<Vec<f64>>,
     pub start: Start,
+    /// Holds given with the keys of the autopilot (integral speed gain, altitude, heading).
+    pub holds: Holds,
 }
 
 impl Scenario {
@@ -226,6 +304,12 @@ impl Scenario {
             Start::Trim { speed_m_s, .. } => Some(speed_m_s),
             Start::Initial { .. } => None,
         }
+    }
+
+    /// The controller for a flight from `start` with the scenario's plan, if it uses holds
+    /// beyond the proportional speed hold (see [`Holds::autopilot`]).
+    pub fn autopilot(&self, start: &airship_core::State) -> Option<Autopilot> {
+        self.holds.autopilot(&self.plan, start)
     }
 }
 
@@ -529,7 +613,21 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         }),
         None => None,
     };
+    let holds = holds(&src, &spec, speed_hold.as_ref())?;
+    if rudders_deg.is_some() && (spec.altitude_hold.is_some() || spec.heading_hold.is_some()) {
+        let f = if spec.altitude_hold.is_some() {
+            "altitude_hold"
+        } else {
+            "heading_hold"
+        };
+        return Err(err(
+            &src,
+            f,
+            "a [turn_sweep] scenario solves steady turns, it flies no time history to hold",
+        ));
+    }
     Ok(Scenario {
+        holds,
         plan: InputPlan {
             base: Default::default(),
             signals,
@@ -545,6 +643,147 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         rudders_deg,
         start,
     })
+}
+
+/// A gain: finite and not negative (each hold's gains are signed so that a positive gain
+/// opposes the error; a negative one would drive the error away).
+fn gain(src: &Source, field: &str, v: Option<f64>, default: f64) -> Result<f64, InputError> {
+    let g = finite(src, field, v.unwrap_or(default))?;
+    if g < 0.0 {
+        return Err(err(
+            src,
+            field,
+            format!(
+                "must not be negative, got {g}: the holds' gains are signed so that a positive \
+                 gain opposes the error, and a negative one drives the error away"
+            ),
+        ));
+    }
+    Ok(g)
+}
+
+/// The `integral_gain_n_per_m` of `[speed_hold]`, `[altitude_hold]` and `[heading_hold]`, checked.
+fn holds(
+    src: &Source,
+    spec: &ScenarioSpec,
+    speed: Option<&SpeedHold>,
+) -> Result<Holds, InputError> {
+    let mut h = Holds::default();
+    if let (Some(s), Some(p)) = (&spec.speed_hold, speed) {
+        if let Some(ki) = s.integral_gain_n_per_m {
+            h.speed = Some(SpeedPi {
+                target_m_s: p.target_m_s,
+                gain_n_per_m_s: p.gain_n_per_m_s,
+                integral_gain_n_per_m: gain(
+                    src,
+                    "speed_hold.integral_gain_n_per_m",
+                    Some(ki),
+                    0.0,
+                )?,
+            });
+        }
+    }
+    if let Some(a) = &spec.altitude_hold {
+        let d = AltitudeHold::DEFAULT;
+        let target = match a.target_m {
+            Some(x) => {
+                let x = finite(src, "altitude_hold.target_m", x)?;
+                if x.abs() > 1e7 {
+                    return Err(err(
+                        src,
+                        "altitude_hold.target_m",
+                        format!("must lie within +-1e7 m, got {x}"),
+                    ));
+                }
+                Some(x)
+            }
+            None => None,
+        };
+        let pitch = match a.pitch_ref_deg {
+            Some(x) => {
+                let x = finite(src, "altitude_hold.pitch_ref_deg", x)?;
+                if x.abs() >= 90.0 {
+                    return Err(err(
+                        src,
+                        "altitude_hold.pitch_ref_deg",
+                        format!("must lie in (-90, 90) deg, got {x}"),
+                    ));
+                }
+                Some(x.to_radians())
+            }
+            None => None,
+        };
+        let f = |k: &str| format!("altitude_hold.{k}");
+        h.altitude = Some((
+            AltitudeHold {
+                gain_rad_per_m: gain(src, &f("gain_rad_per_m"), a.gain_rad_per_m, d.gain_rad_per_m)?,
+                integral_gain_rad_per_m_s: gain(
+                    src,
+                    &f("integral_gain_rad_per_m_s"),
+                    a.integral_gain_rad_per_m_s,
+                    d.integral_gain_rad_per_m_s,
+                )?,
+                pitch_gain_rad_per_rad: gain(
+                    src,
+                    &f("pitch_gain_rad_per_rad"),
+                    a.pitch_gain_rad_per_rad,
+                    d.pitch_gain_rad_per_rad,
+                )?,
+                pitch_rate_gain_rad_per_rad_s: gain(
+                    src,
+                    &f("pitch_rate_gain_rad_per_rad_s"),
+                    a.pitch_rate_gain_rad_per_rad_s,
+                    d.pitch_rate_gain_rad_per_rad_s,
+                )?,
+                ..d
+            },
+            target,
+            pitch,
+        ));
+    }
+    if let Some(a) = &spec.heading_hold {
+        let d = HeadingHold::DEFAULT;
+        let target = match a.target_deg {
+            Some(x) => {
+                let x = finite(src, "heading_hold.target_deg", x)?;
+                if x.abs() > 360.0 {
+                    return Err(err(
+                        src,
+                        "heading_hold.target_deg",
+                        format!("must lie within +-360 deg, got {x}"),
+                    ));
+                }
+                Some(x.to_radians())
+            }
+            None => None,
+        };
+        let f = |k: &str| format!("heading_hold.{k}");
+        h.heading = Some((
+            HeadingHold {
+                gain_rad_per_rad: gain(
+                    src,
+                    &f("gain_rad_per_rad"),
+                    a.gain_rad_per_rad,
+                    d.gain_rad_per_rad,
+                )?,
+                integral_gain_rad_per_rad_s: gain(
+                    src,
+                    &f("integral_gain_rad_per_rad_s"),
+                    a.integral_gain_rad_per_rad_s,
+                    d.integral_gain_rad_per_rad_s,
+                )?,
+                yaw_rate_gain_rad_per_rad_s: gain(
+                    src,
+                    &f("yaw_rate_gain_rad_per_rad_s"),
+                    a.yaw_rate_gain_rad_per_rad_s,
+                    d.yaw_rate_gain_rad_per_rad_s,
+                )?,
+                ..d
+            },
+            target,
+        ));
+    }
+    Ok(h)
 }
 
 /// The state and constant commands of an `[initial]` block, each field checked.

@@ -146,22 +146,21 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
         ..sc.plan.clone()
     };
     let mut last: State = start;
-    sim::simulate(
-        &m,
-        &start,
-        &plan,
-        sc.integrator,
-        sc.duration_s,
-        |_, s, _| {
-            let (phi, theta, _) = s.euler();
-            r.max_abs_q_deg_s = r.max_abs_q_deg_s.max(s.omega_rad_s.y.abs().to_degrees());
-            r.max_abs_r_deg_s = r.max_abs_r_deg_s.max(s.omega_rad_s.z.abs().to_degrees());
-            r.max_abs_phi_deg = r.max_abs_phi_deg.max(phi.abs().to_degrees());
-            r.max_abs_theta_deg = r.max_abs_theta_deg.max(theta.abs().to_degrees());
-            last = *s;
-            true
-        },
-    )
+    let observe = |_: f64, s: &State, _: &airship_core::Inputs| {
+        let (phi, theta, _) = s.euler();
+        r.max_abs_q_deg_s = r.max_abs_q_deg_s.max(s.omega_rad_s.y.abs().to_degrees());
+        r.max_abs_r_deg_s = r.max_abs_r_deg_s.max(s.omega_rad_s.z.abs().to_degrees());
+        r.max_abs_phi_deg = r.max_abs_phi_deg.max(phi.abs().to_degrees());
+        r.max_abs_theta_deg = r.max_abs_theta_deg.max(theta.abs().to_degrees());
+        last = *s;
+        true
+    };
+    // A scenario with holds beyond the proportional speed hold flies its autopilot (built on
+    // this run's plan); any other flies the plan itself, as before.
+    match sc.holds.autopilot(&plan, &start) {
+        Some(mut ap) => sim::simulate_with(&m, &start, &mut ap, sc.integrator, sc.duration_s, observe),
+        None => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
+    }
     .map_err(|e| e.to_string())?;
     let (phi, theta, psi) = last.euler();
     r.final_airspeed_m_s = (last.velocity_m_s - m.wind_body(&last)).norm();

@@ -886,6 +886,7 @@ pub fn simulate_cmd(
     }
     let (start, base) = initial_condition(&m, &sc)?;
     sc.plan.base = base;
+    let mut autopilot = sc.autopilot(&start);
     let fail = |e: String| {
         Failure::Input(format!(
             "scenario {}: {e}{}",
@@ -903,16 +904,28 @@ pub fn simulate_cmd(
             let mut set = OutputSet::begin(dir)?;
             let mut csv = set.create("time_history.csv")?;
             let progress = std::io::stderr().is_terminal() && rows_est > 2e5;
-            let rec = record_csv(
-                &m,
-                &start,
-                &sc.plan,
-                sc.integrator,
-                sc.duration_s,
-                sc.output_interval_s,
-                &mut csv,
-                progress,
-            )
+            let rec = match autopilot.as_mut() {
+                Some(ap) => record_csv_with(
+                    &m,
+                    &start,
+                    ap,
+                    sc.integrator,
+                    sc.duration_s,
+                    sc.output_interval_s,
+                    &mut csv,
+                    progress,
+                ),
+                None => record_csv(
+                    &m,
+                    &start,
+                    &sc.plan,
+                    sc.integrator,
+                    sc.duration_s,
+                    sc.output_interval_s,
+                    &mut csv,
+                    progress,
+                ),
+            }
             .map_err(fail)?;
             crate::files::finish(csv, "time_history.csv")?;
             write_figure(
@@ -927,22 +940,21 @@ pub fn simulate_cmd(
             let mut sat = SaturationLog::default();
             let mut rows = 0usize;
             let mut last = start;
-            let stats = sim::simulate_sampled(
-                &m,
-                &start,
-                &sc.plan,
-                sc.integrator,
-                sc.duration_s,
-                sc.output_interval_s,
-                |t, s, u| {
-                    sat.add(t, limits::applied(&m, u).1);
-                    rows += 1;
-                    last = *s;
-                    true
-                },
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            (stats, rows, sat, last, Vec::new())
+            let observe = |t: f64, s: &State, u: &Inputs| {
+                sat.add(t, limits::applied(&m, u).1);
+                rows += 1;
+                last = *s;
+                true
+            };
+            let (dur, dt) = (sc.duration_s, sc.output_interval_s);
+            match autopilot.as_mut() {
+                Some(ap) => {
+                    sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
+                }
+                None => sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe),
+            }
+            .map_err(|e| fail(e.to_string()))
+            .map(|stats| (stats, rows, sat, last, Vec::new()))?
         }
     };
     let wall = t0.elapsed().as_secs_f64();
@@ -1006,6 +1018,53 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
+    record_csv_by(
+        m,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| sim::simulate_sampled(m, initial, plan, integrator, duration_s, interval_s, observe),
+    )
+}
+
+/// As [`record_csv`], with any [`sim::Controller`] (a scenario's holds) instead of a plan.
+#[allow(clippy::too_many_arguments)]
+pub fn record_csv_with<W: Write>(
+    m: &Model,
+    initial: &State,
+    ctl: &mut dyn sim::Controller,
+    integrator: sim::Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+) -> Result<Recording, String> {
+    record_csv_by(
+        m,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| {
+            sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
+        },
+    )
+}
+
+type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;
+
+fn record_csv_by<W: Write>(
+    m: &Model,
+    initial: &State,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+    fly: impl FnOnce(Observer) -> Result<sim::SimStats, sim::SimError>,
+) -> Result<Recording, String> {
     writeln!(w, "{}", csv_header(m)).map_err(|e| e.to_string())?;
     let rows_est = (duration_s / interval_s).floor() as usize + 2;
     let stride = rows_est.div_ceil(PLOT_ROWS).max(1);
@@ -1016,14 +1075,7 @@ pub fn record_csv<W: Write>(
     let mut k = 0usize;
     let mut sat = SaturationLog::default();
     let mut last = *initial;
-    let stats = sim::simulate_sampled(
-        m,
-        initial,
-        plan,
-        integrator,
-        duration_s,
-        interval_s,
-        |t, s, u| {
+    let stats = fly(&mut |t, s, u| {
             let row = csv_row(m, t, s, u, &mut line);
             sat.add(t, row.saturation);
             if let Err(e) = writeln!(w, "{line}") {
@@ -1062,8 +1114,7 @@ pub fn record_csv<W: Write>(
                 }
             }
             true
-        },
-    )
+        })
     .map_err(|e| e.to_string())?;
     if progress {
         crate::warn!("");
