@@ -248,11 +248,7 @@ impl Holds {
     /// The controller for a flight from `start` with `plan`'s inputs, when the scenario uses a
     /// hold beyond the proportional speed hold (None: fly the plan itself, as before). Targets
     /// not given are the starting altitude, pitch and heading.
-    pub fn autopilot(
-        &self,
-        plan: &InputPlan,
-        start: &airship_core::State,
-    ) -> Option<Autopilot> {
+    pub fn autopilot(&self, plan: &InputPlan, start: &airship_core::State) -> Option<Autopilot> {
         if !self.any() {
             return None;
         }
@@ -266,12 +262,7 @@ impl Holds {
             target_rad: target.unwrap_or(psi),
             ..h
         });
-        Some(Autopilot::new(
-            plan.clone(),
-            self.speed,
-            altitude,
-            heading,
-        ))
+        Some(Autopilot::new(plan.clone(), self.speed, altitude, heading))
     }
 }
 
@@ -716,7 +707,12 @@ fn holds(
         let f = |k: &str| format!("altitude_hold.{k}");
         h.altitude = Some((
             AltitudeHold {
-                gain_rad_per_m: gain(src, &f("gain_rad_per_m"), a.gain_rad_per_m, d.gain_rad_per_m)?,
+                gain_rad_per_m: gain(
+                    src,
+                    &f("gain_rad_per_m"),
+                    a.gain_rad_per_m,
+                    d.gain_rad_per_m,
+                )?,
                 integral_gain_rad_per_m_s: gain(
                     src,
                     &f("integral_gain_rad_per_m_s"),

@@ -298,8 +298,10 @@ pub fn closed_loop_matrix(
     match speed {
         Some(h) => {
             // δT = -K_p δV + K_i I_v, I_v' = -δV
-            let mut law: Vec<(usize, f64)> =
-                dv.iter().map(|&(j, c)| (j, -h.gain_n_per_m_s * c)).collect();
+            let mut law: Vec<(usize, f64)> = dv
+                .iter()
+                .map(|&(j, c)| (j, -h.gain_n_per_m_s * c))
+                .collect();
             law.push((IV, h.integral_gain_n_per_m));
             add(&mut a, 3, &law);
             for &(j, c) in &dv {

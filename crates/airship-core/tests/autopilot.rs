@@ -2,7 +2,9 @@
 mod common;
 use airship_core::autopilot::*;
 use airship_core::linear;
-use airship_core::sim::{self, Command, Controller, InputPlan, Integrator, Shape, Signal, SpeedHold};
+use airship_core::sim::{
+    self, Command, Controller, InputPlan, Integrator, Shape, Signal, SpeedHold,
+};
 use airship_core::trim::{self, TrimRequest, TrimResult};
 use airship_core::{Model, State};
 
@@ -78,7 +80,8 @@ fn default_heading_hold_stabilises_the_small_fin_ship_on_the_linear_model() {
     let hdg = closed_loop_eigenvalues(&lm, None, None, Some(&HeadingHold::DEFAULT));
     assert!((max_re(&hdg) + 0.0178).abs() < 1e-3, "{hdg:?}");
     assert!(
-        hdg.iter().any(|c| (c.re + 0.0352).abs() < 1e-3 && c.im.abs() < 1e-9),
+        hdg.iter()
+            .any(|c| (c.re + 0.0352).abs() < 1e-3 && c.im.abs() < 1e-9),
         "{hdg:?}"
     );
 }
@@ -133,7 +136,12 @@ fn pi_speed_hold_holds_the_rudder_step_within_one_percent() {
     let mut p = Autopilot::new(rudder_step_plan(tr.inputs, true), None, None, None);
     let sag = fly_speed_error(&m, &tr, &mut p, 0.0);
     assert!(sag > 0.015, "the proportional hold sags: {sag}");
-    let mut pi = Autopilot::new(rudder_step_plan(tr.inputs, false), Some(speed_pi()), None, None);
+    let mut pi = Autopilot::new(
+        rudder_step_plan(tr.inputs, false),
+        Some(speed_pi()),
+        None,
+        None,
+    );
     let err = fly_speed_error(&m, &tr, &mut pi, 0.0);
     assert!(err < 0.01, "PI hold: {err}");
 }
@@ -147,8 +155,14 @@ fn autopilot_with_only_the_plans_speed_hold_flies_the_plan_exactly() {
     let plan = rudder_step_plan(tr.inputs, true);
     let (a, _) = sim::fly(&m, &tr.state, &plan, Integrator::Rk4 { step_s: 0.01 }, 20.0).unwrap();
     let mut ap = Autopilot::new(plan, None, None, None);
-    let (b, _) = sim::fly_with(&m, &tr.state, &mut ap, Integrator::Rk4 { step_s: 0.01 }, 20.0)
-        .unwrap();
+    let (b, _) = sim::fly_with(
+        &m,
+        &tr.state,
+        &mut ap,
+        Integrator::Rk4 { step_s: 0.01 },
+        20.0,
+    )
+    .unwrap();
     assert_eq!(a.velocity_m_s, b.velocity_m_s);
     assert_eq!(a.position_ned_m, b.position_ned_m);
 }
@@ -159,10 +173,17 @@ fn heading_excursion(m: &Model, tr: &TrimResult, ctl: &mut dyn Controller, dur: 
     let mut s0 = tr.state;
     s0.omega_rad_s.z = 0.5f64.to_radians();
     let mut worst: f64 = 0.0;
-    let r = sim::simulate_with(m, &s0, ctl, Integrator::Rk4 { step_s: 0.01 }, dur, |_, s, _| {
-        worst = worst.max(wrap_angle(s.euler().2).abs());
-        true
-    });
+    let r = sim::simulate_with(
+        m,
+        &s0,
+        ctl,
+        Integrator::Rk4 { step_s: 0.01 },
+        dur,
+        |_, s, _| {
+            worst = worst.max(wrap_angle(s.euler().2).abs());
+            true
+        },
+    );
     match r {
         Ok(_) => worst,
         Err(_) => f64::INFINITY,
@@ -218,11 +239,18 @@ fn altitude_hold_returns_to_the_target_after_an_elevator_doublet() {
     let fly = |ctl: &mut dyn Controller| -> (f64, f64) {
         let mut peak: f64 = 0.0;
         let mut last = 0.0;
-        sim::simulate_with(&m, &tr.state, ctl, Integrator::Rk4 { step_s: 0.01 }, 160.0, |_, s, _| {
-            last = -s.position_ned_m.z;
-            peak = peak.max(last.abs());
-            true
-        })
+        sim::simulate_with(
+            &m,
+            &tr.state,
+            ctl,
+            Integrator::Rk4 { step_s: 0.01 },
+            160.0,
+            |_, s, _| {
+                last = -s.position_ned_m.z;
+                peak = peak.max(last.abs());
+                true
+            },
+        )
         .unwrap();
         (peak, last)
     };
@@ -253,8 +281,14 @@ fn integral_does_not_wind_up_while_the_rudder_is_saturated() {
         ..HeadingHold::DEFAULT
     };
     let mut ap = Autopilot::new(plan, None, None, Some(hold));
-    let (s, _) = sim::fly_with(&m, &tr.state, &mut ap, Integrator::Rk4 { step_s: 0.01 }, 2.0)
-        .unwrap();
+    let (s, _) = sim::fly_with(
+        &m,
+        &tr.state,
+        &mut ap,
+        Integrator::Rk4 { step_s: 0.01 },
+        2.0,
+    )
+    .unwrap();
     let u = ap.inputs(&m, 2.0, &s);
     assert!(airship_core::limits::applied(&m, &u).1.rudder, "saturated");
     assert_eq!(ap.integrals()[2], 0.0);

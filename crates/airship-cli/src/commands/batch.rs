@@ -158,7 +158,9 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
     // A scenario with holds beyond the proportional speed hold flies its autopilot (built on
     // this run's plan); any other flies the plan itself, as before.
     match sc.holds.autopilot(&plan, &start) {
-        Some(mut ap) => sim::simulate_with(&m, &start, &mut ap, sc.integrator, sc.duration_s, observe),
+        Some(mut ap) => {
+            sim::simulate_with(&m, &start, &mut ap, sc.integrator, sc.duration_s, observe)
+        }
         None => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
     }
     .map_err(|e| e.to_string())?;

@@ -951,7 +951,9 @@ pub fn simulate_cmd(
                 Some(ap) => {
                     sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
                 }
-                None => sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe),
+                None => {
+                    sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
+                }
             }
             .map_err(|e| fail(e.to_string()))
             .map(|stats| (stats, rows, sat, last, Vec::new()))?
@@ -1018,15 +1020,11 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(
-        m,
-        initial,
-        duration_s,
-        interval_s,
-        w,
-        progress,
-        |observe| sim::simulate_sampled(m, initial, plan, integrator, duration_s, interval_s, observe),
-    )
+    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+        sim::simulate_sampled(
+            m, initial, plan, integrator, duration_s, interval_s, observe,
+        )
+    })
 }
 
 /// As [`record_csv`], with any [`sim::Controller`] (a scenario's holds) instead of a plan.
@@ -1041,17 +1039,9 @@ pub fn record_csv_with<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(
-        m,
-        initial,
-        duration_s,
-        interval_s,
-        w,
-        progress,
-        |observe| {
-            sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
-        },
-    )
+    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+        sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
+    })
 }
 
 type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;
@@ -1076,45 +1066,45 @@ fn record_csv_by<W: Write>(
     let mut sat = SaturationLog::default();
     let mut last = *initial;
     let stats = fly(&mut |t, s, u| {
-            let row = csv_row(m, t, s, u, &mut line);
-            sat.add(t, row.saturation);
-            if let Err(e) = writeln!(w, "{line}") {
-                io_err = Some(e);
-                return false;
+        let row = csv_row(m, t, s, u, &mut line);
+        sat.add(t, row.saturation);
+        if let Err(e) = writeln!(w, "{line}") {
+            io_err = Some(e);
+            return false;
+        }
+        let at_end = t >= duration_s - 1e-9 * interval_s;
+        if k.is_multiple_of(stride) || at_end {
+            let (phi, theta, _) = s.euler();
+            let ap = row.applied;
+            plot_rows.push([
+                t,
+                row.airspeed_m_s,
+                row.alpha_rad.to_degrees(),
+                row.beta_rad.to_degrees(),
+                s.omega_rad_s.y.to_degrees(),
+                s.omega_rad_s.z.to_degrees(),
+                theta.to_degrees(),
+                phi.to_degrees(),
+                ap.elevator_rad.to_degrees(),
+                ap.rudder_rad.to_degrees(),
+                ap.thrust_n,
+            ]);
+        }
+        k += 1;
+        last = *s;
+        if progress {
+            let pct = (100.0 * t / duration_s) as i32;
+            if pct != last_pct {
+                last_pct = pct;
+                let _ = write!(
+                    std::io::stderr(),
+                    "\r[{:<50}] {pct:3}%",
+                    "#".repeat((pct / 2) as usize)
+                );
             }
-            let at_end = t >= duration_s - 1e-9 * interval_s;
-            if k.is_multiple_of(stride) || at_end {
-                let (phi, theta, _) = s.euler();
-                let ap = row.applied;
-                plot_rows.push([
-                    t,
-                    row.airspeed_m_s,
-                    row.alpha_rad.to_degrees(),
-                    row.beta_rad.to_degrees(),
-                    s.omega_rad_s.y.to_degrees(),
-                    s.omega_rad_s.z.to_degrees(),
-                    theta.to_degrees(),
-                    phi.to_degrees(),
-                    ap.elevator_rad.to_degrees(),
-                    ap.rudder_rad.to_degrees(),
-                    ap.thrust_n,
-                ]);
-            }
-            k += 1;
-            last = *s;
-            if progress {
-                let pct = (100.0 * t / duration_s) as i32;
-                if pct != last_pct {
-                    last_pct = pct;
-                    let _ = write!(
-                        std::io::stderr(),
-                        "\r[{:<50}] {pct:3}%",
-                        "#".repeat((pct / 2) as usize)
-                    );
-                }
-            }
-            true
-        })
+        }
+        true
+    })
     .map_err(|e| e.to_string())?;
     if progress {
         crate::warn!("");

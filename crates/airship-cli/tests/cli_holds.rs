@@ -1,0 +1,318 @@
+//! Scenario holds ([speed_hold] integral, [altitude_hold], [heading_hold]) and the stability
+//! reports of `trim` and `turn`, from the outside.
+mod common;
+use common::{airship_in, json_in};
+use std::path::Path;
+
+const RUDDER_STEP: &str = include_str!("../../../scenarios/rudder_step.toml");
+/// The directionally unstable test ship (its header quotes `airship modes`: sideslip-yaw
+/// divergence +0.147 1/s at 25 kt).
+const SMALL_FINS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../tests/vehicles/skyship500_small_fins.toml"
+);
+
+/// The named columns of every row of DIR/time_history.csv.
+fn rows(dir: &Path, cols: &[&str]) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(dir.join("time_history.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let idx: Vec<usize> = cols
+        .iter()
+        .map(|c| header.iter().position(|h| h == c).unwrap())
+        .collect();
+    csv.lines()
+        .skip(1)
+        .map(|l| {
+            let r: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            idx.iter().map(|&i| r[i]).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn rudder_step_with_the_pi_speed_hold_stays_within_one_percent() {
+    // The shipped rudder_step scenario as is (proportional hold, 10 kN/(m/s)) and with
+    // `integral_gain_n_per_m = 2000` added. Measured: the proportional hold sags 1.95 % (to
+    // 12.611 m/s), the PI hold stays within 0.37 %. Asserted: the sag above 1.5 %, the PI hold
+    // within 1 % of 12.861 m/s (the issue's figure) on every row.
+    let d = tempfile::tempdir().unwrap();
+    let pi = RUDDER_STEP.replace(
+        "gain_n_per_m_s = 10000.0",
+        "gain_n_per_m_s = 10000.0\nintegral_gain_n_per_m = 2000.0",
+    );
+    assert_ne!(pi, RUDDER_STEP);
+    std::fs::write(d.path().join("pi.toml"), pi).unwrap();
+    for (sc, out) in [("rudder_step", "p"), ("pi.toml", "pi")] {
+        let (c, _, e) = airship_in(d.path(), &["simulate", sc, "--out", out]);
+        assert_eq!(c, 0, "{e}");
+    }
+    let worst = |o: &str| {
+        rows(&d.path().join(o), &["airspeed_m_s"])
+            .iter()
+            .map(|r| (r[0] - 12.861).abs() / 12.861)
+            .fold(0.0, f64::max)
+    };
+    assert!(worst("p") > 0.015, "proportional sag {}", worst("p"));
+    assert!(worst("pi") < 0.01, "PI {}", worst("pi"));
+}
+
+fn heading_scenario(hold: &str) -> String {
+    // From the small-fin ship's level trim at 25 kt, disturbed by a 2 deg rudder doublet at 2 s.
+    format!(
+        "name = \"heading\"\nvehicle = \"{SMALL_FINS}\"\nduration_s = 90.0\nstep_s = 0.01\noutput_interval_s = 0.5\n\
+         [trim]\nspeed_m_s = 12.861\n\
+         [[inputs]]\nkind = \"doublet\"\ncommand = \"rudder_deg\"\nstart_s = 2.0\nhalf_period_s = 1.0\namplitude = 2.0\n{hold}"
+    )
+}
+
+#[test]
+fn heading_hold_keeps_a_directionally_unstable_ship_straight() {
+    // A 2 deg rudder doublet (1 s each way) from the trim disturbs the heading. Without a hold the
+    // +0.147 1/s divergence takes the heading far off (asserted > 30 deg within 90 s: the
+    // disturbance doubles every 4.7 s); with the default [heading_hold] it stays within 3 deg of
+    // the start (the issue's "a few degrees"). Measured: free 179 deg, held 0.037 deg.
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("free.toml"), heading_scenario("")).unwrap();
+    std::fs::write(
+        d.path().join("held.toml"),
+        heading_scenario("[heading_hold]\n"),
+    )
+    .unwrap();
+    for (sc, out) in [("free.toml", "free"), ("held.toml", "held")] {
+        let (c, _, e) = airship_in(d.path(), &["simulate", sc, "--out", out]);
+        assert_eq!(c, 0, "{e}");
+    }
+    let worst = |o: &str| {
+        rows(&d.path().join(o), &["psi_deg"])
+            .iter()
+            .map(|r| r[0].abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(worst("free") > 30.0, "free {}", worst("free"));
+    assert!(worst("held") < 3.0, "held {}", worst("held"));
+}
+
+#[test]
+fn altitude_hold_returns_to_the_target_after_the_elevator_doublet() {
+    // The shipped elevator_doublet scenario, 160 s, without and with the default [altitude_hold]
+    // (target: the start's altitude, 0 m). Measured: the free ship ends 0.042 m off (its pendulum
+    // restores the attitude, not the altitude), the held one 0.0005 m. Asserted: held final
+    // |down| < 0.005 m (ten times the measured value: the slowest closed-loop root, -0.040 1/s,
+    // is what remains after 150 s) and below the free one's.
+    let d = tempfile::tempdir().unwrap();
+    let base = include_str!("../../../scenarios/elevator_doublet.toml");
+    std::fs::write(d.path().join("free.toml"), base).unwrap();
+    std::fs::write(
+        d.path().join("held.toml"),
+        format!("{base}\n[altitude_hold]\n"),
+    )
+    .unwrap();
+    let end = |sc: &str| {
+        let v = json_in(d.path(), &["simulate", sc, "--duration", "160", "--json"]);
+        v["final_state"]["down_m"].as_f64().unwrap()
+    };
+    let (free, held) = (end("free.toml"), end("held.toml"));
+    assert!(held.abs() < 0.005, "held {held}");
+    assert!(held.abs() < free.abs(), "held {held} free {free}");
+}
+
+#[test]
+fn scenarios_without_the_new_keys_are_unchanged() {
+    // The shipped rudder_step (no new key: the plan itself is flown, as before) and the same
+    // scenario with `integral_gain_n_per_m = 0` (flown by the autopilot) give byte-identical
+    // time histories: the autopilot adds exactly the proportional law and nothing else.
+    let d = tempfile::tempdir().unwrap();
+    let (c, _, e) = airship_in(
+        d.path(),
+        &["simulate", "rudder_step", "--duration", "20", "--out", "a"],
+    );
+    assert_eq!(c, 0, "{e}");
+    std::fs::write(
+        d.path().join("zero.toml"),
+        RUDDER_STEP.replace(
+            "gain_n_per_m_s = 10000.0",
+            "gain_n_per_m_s = 10000.0\nintegral_gain_n_per_m = 0.0",
+        ),
+    )
+    .unwrap();
+    let (c, _, e) = airship_in(
+        d.path(),
+        &["simulate", "zero.toml", "--duration", "20", "--out", "b"],
+    );
+    assert_eq!(c, 0, "{e}");
+    let a = std::fs::read(d.path().join("a/time_history.csv")).unwrap();
+    let b = std::fs::read(d.path().join("b/time_history.csv")).unwrap();
+    assert_eq!(a, b, "an integral gain of 0 is the proportional hold");
+}
+
+#[test]
+fn bad_hold_values_name_file_field_and_line() {
+    let d = tempfile::tempdir().unwrap();
+    let base = include_str!("../../../scenarios/elevator_doublet.toml");
+    for (block, field, why) in [
+        (
+            "[altitude_hold]\ngain_rad_per_m = -0.1\n",
+            "altitude_hold.gain_rad_per_m",
+            "must not be negative",
+        ),
+        (
+            "[altitude_hold]\ntarget_m = nan\n",
+            "altitude_hold.target_m",
+            "finite",
+        ),
+        (
+            "[altitude_hold]\npitch_ref_deg = 95.0\n",
+            "altitude_hold.pitch_ref_deg",
+            "(-90, 90)",
+        ),
+        (
+            "[heading_hold]\ntarget_deg = inf\n",
+            "heading_hold.target_deg",
+            "finite",
+        ),
+        (
+            "[heading_hold]\nyaw_rate_gain_rad_per_rad_s = -1.0\n",
+            "heading_hold.yaw_rate_gain_rad_per_rad_s",
+            "must not be negative",
+        ),
+        (
+            "[speed_hold]\ngain_n_per_m_s = 100.0\nintegral_gain_n_per_m = -5.0\n",
+            "speed_hold.integral_gain_n_per_m",
+            "must not be negative",
+        ),
+    ] {
+        let text = format!("{base}\n{block}");
+        let line = text
+            .lines()
+            .position(|l| l.starts_with(field.rsplit('.').next().unwrap()))
+            .unwrap()
+            + 1;
+        std::fs::write(d.path().join("bad.toml"), &text).unwrap();
+        let (c, out, e) = airship_in(d.path(), &["simulate", "bad.toml", "--out", "o"]);
+        assert_eq!(c, 2, "{block}: {e}");
+        assert!(out.is_empty());
+        assert!(e.contains("bad.toml"), "{e}");
+        assert!(e.contains(&format!("line {line}")), "{block}: {e}");
+        assert!(e.contains(&format!("`{field}`")), "{e}");
+        assert!(e.contains(why), "{e}");
+        assert!(!d.path().join("o").exists());
+    }
+    // An unknown key in a hold block is refused (deny_unknown_fields), naming it.
+    std::fs::write(
+        d.path().join("bad.toml"),
+        format!("{base}\n[heading_hold]\ngain = 1.0\n"),
+    )
+    .unwrap();
+    let (c, _, e) = airship_in(d.path(), &["simulate", "bad.toml"]);
+    assert_eq!(c, 2);
+    assert!(e.contains("gain"), "{e}");
+}
+
+#[test]
+fn trim_reports_the_stability_of_its_equilibrium() {
+    // `airship modes skyship500 --speeds 12.861:12.861:1`: every mode stable at 25 kt, the slowest
+    // the surge subsidence at -0.01862 1/s; the small-fin ship's sideslip-yaw divergence is
+    // +0.1475 1/s (doubling time ln 2 / 0.1475 = 4.70 s). Tolerance 1e-4 1/s: the same
+    // linearisation as `modes`, printed there to 5 decimals.
+    let d = tempfile::tempdir().unwrap();
+    let v = json_in(
+        d.path(),
+        &["trim", "skyship500", "--speed", "25kt", "--json"],
+    );
+    let st = &v["stability"];
+    assert_eq!(st["verdict"], "stable");
+    assert_eq!(st["stable"], true);
+    let eig = st["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 8);
+    for k in ["re", "im", "block", "stability"] {
+        assert!(eig[0].get(k).is_some(), "{k}");
+    }
+    assert!(
+        (eig[0]["re"].as_f64().unwrap() + 0.01862).abs() < 1e-4,
+        "{eig:?}"
+    );
+    assert_eq!(eig[0]["block"], "longitudinal");
+    assert!(st["unstable"].as_array().unwrap().is_empty());
+    // Existing keys unchanged.
+    for k in [
+        "alpha_deg",
+        "controls",
+        "residual",
+        "residual_max",
+        "iterations",
+        "trim_aids",
+    ] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+
+    let v = json_in(d.path(), &["trim", SMALL_FINS, "--speed", "25kt", "--json"]);
+    let st = &v["stability"];
+    assert_eq!(st["verdict"], "unstable");
+    assert_eq!(st["stable"], false);
+    let un = st["unstable"].as_array().unwrap();
+    assert_eq!(un.len(), 1, "{un:?}");
+    assert_eq!(un[0]["block"], "lateral");
+    assert!((un[0]["re"].as_f64().unwrap() - 0.1475).abs() < 1e-3);
+    assert!((un[0]["doubling_time_s"].as_f64().unwrap() - 4.70).abs() < 0.05);
+    assert_eq!(un[0]["frequency_rad_s"].as_f64().unwrap(), 0.0);
+
+    let (c, out, _) = airship_in(d.path(), &["trim", SMALL_FINS, "--speed", "25kt"]);
+    assert_eq!(c, 0);
+    assert!(
+        out.contains("unstable equilibrium: lateral mode with real part +0.14"),
+        "{out}"
+    );
+    assert!(out.contains("a simulation will depart from it"), "{out}");
+    let (_, out, _) = airship_in(d.path(), &["trim", "skyship500", "--speed", "25kt"]);
+    assert!(out.contains("stable equilibrium"), "{out}");
+    assert!(!out.contains("unstable"), "{out}");
+}
+
+#[test]
+fn turn_reports_the_stability_of_each_turn() {
+    // The Skyship-500's turns at 25 kt for -10..10 deg rudder are stable equilibria (checked
+    // here, not quoted: the issue asks to report, and a stable verdict needs all eight roots
+    // negative); every turn of the small-fin ship stays unstable (its straight-flight divergence,
+    // +0.1475 1/s at 0 deg, is not removed by a 10 deg rudder).
+    let d = tempfile::tempdir().unwrap();
+    let v = json_in(
+        d.path(),
+        &[
+            "turn",
+            "skyship500",
+            "--speed",
+            "25kt",
+            "--rudder",
+            "-10:10:10",
+            "--json",
+        ],
+    );
+    let st = v["stability"].as_array().unwrap();
+    assert_eq!(st.len(), 3);
+    for s in st {
+        assert_eq!(s["stable"], true, "{s}");
+        assert_eq!(s["eigenvalues"].as_array().unwrap().len(), 8);
+    }
+    for k in ["yaw_rate_deg_s", "turn_radius_m", "roll_deg", "failed"] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+    let v = json_in(
+        d.path(),
+        &[
+            "turn", SMALL_FINS, "--speed", "25kt", "--rudder", "0:10:10", "--json",
+        ],
+    );
+    for s in v["stability"].as_array().unwrap() {
+        assert_eq!(s["verdict"], "unstable", "{s}");
+        assert_eq!(s["unstable"][0]["block"], "lateral");
+    }
+    let (c, out, _) = airship_in(
+        d.path(),
+        &["turn", SMALL_FINS, "--speed", "25kt", "--rudder", "0:10:10"],
+    );
+    assert_eq!(c, 0);
+    assert!(
+        out.contains("rudder 10.00 deg: unstable equilibrium"),
+        "{out}"
+    );
+}
