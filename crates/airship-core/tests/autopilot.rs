@@ -295,3 +295,36 @@ fn integral_does_not_wind_up_while_the_rudder_is_saturated() {
     // inputs is pure: the same arguments give the same commands.
     assert_eq!(ap.inputs(&m, 2.0, &s), u);
 }
+
+#[test]
+fn equilibrium_stability_matches_the_mode_sweep() {
+    // modes::equilibrium_stability on the full 8 x 8 linearisation against modes::sweep's
+    // block-wise eigenvalues at the same speed (`airship modes` prints the same): at level trim
+    // the blocks decouple (Eq. 31), so the eight eigenvalues must agree to rounding (1e-9 1/s).
+    use airship_core::modes::{self, Block, Stability};
+    let m = common::skyship();
+    let st = modes::equilibrium_stability(&m, &trim25(&m)).unwrap();
+    assert_eq!(st.roots.len(), 8);
+    assert_eq!(st.verdict(), Stability::Stable);
+    assert!(st.unstable().is_empty());
+    let sweep = modes::sweep(&m, &[V25KT]).unwrap();
+    for md in &sweep[0].modes {
+        assert!(
+            st.roots.iter().any(|r| (r.eigenvalue - md.eigenvalue).norm() < 1e-9
+                && r.block == md.block),
+            "{} {:?}",
+            md.name,
+            md.eigenvalue
+        );
+    }
+    // The small-fin ship: one unstable root, lateral, +0.1475 1/s (its vehicle file's header).
+    let m = small_fins();
+    let st = modes::equilibrium_stability(&m, &trim25(&m)).unwrap();
+    assert_eq!(st.verdict(), Stability::Unstable);
+    let un = st.unstable();
+    assert_eq!(un.len(), 1);
+    assert_eq!(un[0].block, Block::Lateral);
+    assert!((un[0].eigenvalue.re - 0.1475).abs() < 1e-3);
+    let td = un[0].doubling_time_s().unwrap();
+    assert!((td - std::f64::consts::LN_2 / un[0].eigenvalue.re).abs() < 1e-12);
+}
