@@ -122,7 +122,11 @@ enum Command {
         #[arg(long, default_value_t = 100_000_000.0, allow_hyphen_values = true)]
         max_steps: f64,
     },
-    /// Trim in steady straight flight: states, controls and the residual of every equation.
+    /// Trim in steady straight flight: states, controls and the residual of every equation, and
+    /// the stability of the equilibrium found (eigenvalues of its linearisation; an unstable one
+    /// is said plainly: a simulation will depart from it). JSON: `stability` with `verdict`
+    /// (stable, neutral, unstable), `stable`, `eigenvalues` [{re, im, block, stability}] (1/s)
+    /// and `unstable` [{re, im, block, doubling_time_s, frequency_rad_s}].
     Trim {
         vehicle: Option<String>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
@@ -144,7 +148,9 @@ enum Command {
     /// Steady turns: yaw rate and turn radius for each rudder angle, speed held by thrust
     /// (the form of the paper's Fig. 16). With --out, writes DIR/turn_sweep.csv/.svg/.png. A
     /// rudder beyond the limit is applied at the limit and flagged; a rudder angle that cannot
-    /// be trimmed is reported and left empty (null in JSON), and the exit code is 3.
+    /// be trimmed is reported and left empty (null in JSON), and the exit code is 3. Each turn
+    /// found is reported stable or unstable (JSON `stability`, one per rudder angle, as in `trim`;
+    /// null for an angle without a turn).
     Turn {
         vehicle: Option<String>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]

@@ -310,8 +310,9 @@ fn equilibrium_stability_matches_the_mode_sweep() {
     let sweep = modes::sweep(&m, &[V25KT]).unwrap();
     for md in &sweep[0].modes {
         assert!(
-            st.roots.iter().any(|r| (r.eigenvalue - md.eigenvalue).norm() < 1e-9
-                && r.block == md.block),
+            st.roots
+                .iter()
+                .any(|r| (r.eigenvalue - md.eigenvalue).norm() < 1e-9 && r.block == md.block),
             "{} {:?}",
             md.name,
             md.eigenvalue
