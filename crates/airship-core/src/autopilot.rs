@@ -3,13 +3,15 @@
 //!
 //! - Speed on thrust: thrust += K_p (V_t - V) + K_i ∫(V_t - V) dt, V the airspeed. With K_i = 0
 //!   this is the plan's proportional [`SpeedHold`] (the paper's rudder-step case, Sec. VI.B.2).
-//! - Altitude on elevator: a nose-up command n = K_h (h_t - h) + K_hi ∫(h_t - h) dt
-//!   - K_θ (θ - θ_ref) - K_q q, applied as elevator -= n (a positive elevator pitches the nose
-//!   down, docs/model.md). h = -down. The pitch term gives the attitude loop stiffness and the
-//!   rate term its damping; an airship climbs by pitching (Sec. VI.B.1's doublet response).
-//! - Heading on rudder: a nose-right command n = K_ψ wrap(ψ_t - ψ) + K_ψi ∫wrap(ψ_t - ψ) dt
-//!   - K_r r, applied as rudder -= n (a positive rudder yaws the nose left), the error wrapped to
-//!   ±180 deg so the hold turns the short way.
+//! - Altitude on elevator: a nose-up command
+//!   n = K_h (h_t - h) + K_hi ∫(h_t - h) dt - K_θ (θ - θ_ref) - K_q q,
+//!   applied as elevator -= n (a positive elevator pitches the nose down, docs/model.md), with
+//!   h = -down. The pitch term gives the attitude loop its stiffness and the rate term its
+//!   damping; an airship climbs by pitching (Sec. VI.B.1's doublet response).
+//! - Heading on rudder: a nose-right command
+//!   n = K_ψ wrap(ψ_t - ψ) + K_ψi ∫wrap(ψ_t - ψ) dt - K_r r,
+//!   applied as rudder -= n (a positive rudder yaws the nose left), the error wrapped to ±180 deg
+//!   so the hold turns the short way.
 //!
 //! The integral states advance only in [`Controller::step_done`] (once per accepted step, by the
 //! error at the step's end times its length), so [`Controller::inputs`] is a pure function of its
@@ -294,7 +296,7 @@ pub fn closed_loop_matrix(
             }
         }
     };
-    let mut keep = vec![true; 13];
+    let mut keep = [true; 13];
     match speed {
         Some(h) => {
             // δT = -K_p δV + K_i I_v, I_v' = -δV
@@ -365,6 +367,6 @@ mod tests {
         assert!((wrap_angle(350f64.to_radians()) + 10f64.to_radians()).abs() < 1e-12);
         assert!((wrap_angle(-190f64.to_radians()) - 170f64.to_radians()).abs() < 1e-12);
         assert!((wrap_angle(0.3) - 0.3).abs() < 1e-15);
-        assert!(wrap_angle(PI) < -3.14);
+        assert_eq!(wrap_angle(PI), -PI);
     }
 }
