@@ -228,18 +228,19 @@ impl Controller for Autopilot {
 /// integrator per hold with a non-zero integral gain. The holds' targets and reference pitch are
 /// taken at the trim. Kinematics linearised at the trim: dh/dt = -d(down)/dt from the body
 /// velocity and Euler angles, dψ/dt = (q sin φ + r cos φ) / cos θ (Eq. 29). The airspeed
-/// perturbation is the velocity perturbation along the trim velocity (steady air).
+/// perturbation is the velocity perturbation along the trim velocity (steady air). None when the
+/// closed-loop matrix is not finite (e.g. a trim at 90 deg pitch, where dψ/dt is undefined, or
+/// non-finite gains): no eigenvalue could be trusted.
 pub fn closed_loop_eigenvalues(
     lm: &LinearModel,
     speed: Option<&SpeedPi>,
     altitude: Option<&AltitudeHold>,
     heading: Option<&HeadingHold>,
-) -> Vec<Complex<f64>> {
-    closed_loop_matrix(lm, speed, altitude, heading)
-        .complex_eigenvalues()
-        .iter()
-        .copied()
-        .collect()
+) -> Option<Vec<Complex<f64>>> {
+    let a = closed_loop_matrix(lm, speed, altitude, heading);
+    a.iter()
+        .all(|v| v.is_finite())
+        .then(|| a.complex_eigenvalues().iter().copied().collect())
 }
 
 /// The closed-loop matrix of [`closed_loop_eigenvalues`], states in the order X (8), h, ψ, then

@@ -47,19 +47,25 @@ fn default_gains_stabilise_the_skyship_at_25_kt() {
     // eigenvalues to about 1e-6 1/s; the margin covers changes of the model's last digits).
     let m = common::skyship();
     let lm = linear::linearize(&m, &trim25(&m), linear::RELATIVE_STEP);
-    let open = closed_loop_eigenvalues(&lm, None, None, None);
+    let open = closed_loop_eigenvalues(&lm, None, None, None).unwrap();
     assert_eq!(open.len(), 8);
     let all = closed_loop_eigenvalues(
         &lm,
         Some(&speed_pi()),
         Some(&AltitudeHold::DEFAULT),
         Some(&HeadingHold::DEFAULT),
-    );
+    )
+    .unwrap();
     // 8 states + altitude + heading + 3 integrals.
     assert_eq!(all.len(), 13);
     assert!((max_re(&all) + 0.0381).abs() < 1e-3, "{all:?}");
+    // A non-finite linear model gives no eigenvalues rather than NaNs (or a hang in the QR
+    // iteration).
+    let mut bad = lm.clone();
+    bad.a[(0, 0)] = f64::NAN;
+    assert!(closed_loop_eigenvalues(&bad, None, None, Some(&HeadingHold::DEFAULT)).is_none());
     // Altitude alone: the free altitude and its integral become the pair -0.040 +- 0.047j.
-    let alt = closed_loop_eigenvalues(&lm, None, Some(&AltitudeHold::DEFAULT), None);
+    let alt = closed_loop_eigenvalues(&lm, None, Some(&AltitudeHold::DEFAULT), None).unwrap();
     assert!(
         alt.iter()
             .any(|c| (c.re + 0.0401).abs() < 1e-3 && (c.im.abs() - 0.0472).abs() < 1e-3),
@@ -75,9 +81,9 @@ fn default_heading_hold_stabilises_the_small_fin_ship_on_the_linear_model() {
     // one the heading root at -0.0352 1/s. Tolerance 1e-3 1/s as above.
     let m = small_fins();
     let lm = linear::linearize(&m, &trim25(&m), linear::RELATIVE_STEP);
-    let open = closed_loop_eigenvalues(&lm, None, None, None);
+    let open = closed_loop_eigenvalues(&lm, None, None, None).unwrap();
     assert!((max_re(&open) - 0.1475).abs() < 1e-3, "{open:?}");
-    let hdg = closed_loop_eigenvalues(&lm, None, None, Some(&HeadingHold::DEFAULT));
+    let hdg = closed_loop_eigenvalues(&lm, None, None, Some(&HeadingHold::DEFAULT)).unwrap();
     assert!((max_re(&hdg) + 0.0178).abs() < 1e-3, "{hdg:?}");
     assert!(
         hdg.iter()
