@@ -8,6 +8,7 @@ use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
 use crate::units::SpeedArg;
 use airship_core::limits::{self, Saturation};
+use airship_core::modes;
 use airship_core::sim;
 use airship_core::trim::{self, TrimRequest, TrimResult, TrimVar, EQUATIONS};
 use airship_core::{Inputs, Model, State, VehicleSpec};
@@ -122,6 +123,74 @@ fn trim_json_with(r: &TrimResult, m: Option<&Model>) -> Value {
     })
 }
 
+/// The stability of an equilibrium as JSON (null when its linearisation is not finite): `verdict`
+/// ("stable", "neutral" or "unstable"), `stable` (verdict == stable), `eigenvalues` (all eight of
+/// the linearisation, 1/s, largest real part first, each with its `block` and `stability`) and
+/// `unstable` (one member of each unstable pair or real root, with `doubling_time_s` and
+/// `frequency_rad_s`, 0 for a real root).
+pub fn stability_json(st: Option<&modes::EquilibriumStability>) -> Value {
+    let Some(st) = st else {
+        return Value::Null;
+    };
+    json!({
+        "verdict": st.verdict().name(),
+        "stable": st.verdict() == modes::Stability::Stable,
+        "eigenvalues": st.roots.iter().map(|r| json!({
+            "re": num(r.eigenvalue.re), "im": num(r.eigenvalue.im),
+            "block": r.block.name(), "stability": r.stability.name(),
+        })).collect::<Vec<_>>(),
+        "unstable": st.unstable().iter().map(|r| json!({
+            "re": num(r.eigenvalue.re), "im": num(r.eigenvalue.im),
+            "block": r.block.name(),
+            "doubling_time_s": r.doubling_time_s().map(num).unwrap_or(Value::Null),
+            "frequency_rad_s": num(r.eigenvalue.im.abs()),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// One plain line on an equilibrium's stability, e.g. "unstable equilibrium: lateral mode with
+/// real part +0.1475 1/s (doubling time 4.7 s); a simulation will depart from it".
+pub fn stability_line(st: Option<&modes::EquilibriumStability>) -> String {
+    let Some(st) = st else {
+        return "stability unknown: the linearisation about this equilibrium is not finite".into();
+    };
+    match st.verdict() {
+        modes::Stability::Unstable => {
+            let parts: Vec<String> = st
+                .unstable()
+                .iter()
+                .map(|r| {
+                    let kind = if r.eigenvalue.im.abs() > 0.0 {
+                        format!(" oscillating at {:.4} rad/s", r.eigenvalue.im.abs())
+                    } else {
+                        String::new()
+                    };
+                    format!(
+                        "{} mode with real part {:+.4} 1/s{kind} (doubling time {:.3} s)",
+                        r.block.name(),
+                        r.eigenvalue.re,
+                        r.doubling_time_s().unwrap_or(f64::INFINITY)
+                    )
+                })
+                .collect();
+            format!(
+                "unstable equilibrium: {}; a simulation will depart from it",
+                parts.join(", ")
+            )
+        }
+        v => {
+            let slow = &st.roots[0];
+            format!(
+                "{} equilibrium: slowest eigenvalue {:+.4}{:+.4}j 1/s ({} block)",
+                v.name(),
+                slow.eigenvalue.re,
+                slow.eigenvalue.im.abs(),
+                slow.block.name()
+            )
+        }
+    }
+}
+
 pub fn trim_cmd(
     m: &Model,
     speed: f64,
@@ -151,7 +220,9 @@ pub fn trim_cmd(
         })?
     };
     report_trim(m, &format!("trim at {speed} m/s"), &r);
+    let stability = modes::equilibrium_stability(m, &r);
     let mut v = trim_json_checked(m, &r);
+    v["stability"] = stability_json(stability.as_ref());
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
@@ -179,6 +250,7 @@ pub fn trim_cmd(
         for (n, val) in EQUATIONS.iter().zip(r.residual) {
             s += &format!("  residual {n:28} {val:+.3e}\n");
         }
+        s += &format!("  {}\n", stability_line(stability.as_ref()));
         s
     });
     Ok(())
@@ -191,6 +263,8 @@ pub struct TurnPoint {
     pub rudder_deg: f64,
     pub saturated: bool,
     pub result: Result<TrimResult, String>,
+    /// The stability of the turn found (None without a turn, or with a non-finite linearisation).
+    pub stability: Option<modes::EquilibriumStability>,
 }
 
 impl TurnPoint {
@@ -239,6 +313,10 @@ pub fn turn_sweep(m: &Model, speed: f64, rudders_deg: &[f64]) -> Vec<TurnPoint> 
                 rudder_command_deg: d,
                 rudder_deg: applied_deg,
                 saturated,
+                stability: r
+                    .as_ref()
+                    .ok()
+                    .and_then(|t| modes::equilibrium_stability(m, t)),
                 result: r.map_err(|e| trim_error(&e)),
             }
         })
@@ -265,6 +343,7 @@ pub fn turn_json(speed: f64, pts: &[TurnPoint]) -> Value {
         "thrust_n": col(&|r| r.inputs.thrust_n),
         "elevator_deg": col(&|r| r.inputs.elevator_rad.to_degrees()),
         "trim_aids": pts.iter().map(|p| p.result.as_ref().map(|r| trim_json(r)["trim_aids"].clone()).unwrap_or(Value::Null)).collect::<Vec<_>>(),
+        "stability": pts.iter().map(|p| stability_json(p.stability.as_ref())).collect::<Vec<_>>(),
         "failed": pts.iter().filter_map(|p| p.result.as_ref().err().map(|e| json!({"rudder_command_deg": p.rudder_command_deg, "reason": e}))).collect::<Vec<_>>(),
     })
 }
@@ -418,6 +497,25 @@ pub fn turn_report(
             s += "* rudder beyond the flaps' limit, applied at the limit\n";
         }
         s += "radius - : straight flight (zero yaw rate)\n";
+        let found: Vec<&TurnPoint> = pts.iter().filter(|p| p.result.is_ok()).collect();
+        let departing: Vec<&&TurnPoint> = found
+            .iter()
+            .filter(|p| {
+                p.stability
+                    .as_ref()
+                    .is_none_or(|st| st.verdict() != modes::Stability::Stable)
+            })
+            .collect();
+        if departing.is_empty() {
+            s += "every turn found is a stable equilibrium (every eigenvalue of its linearisation has a negative real part)\n";
+        }
+        for p in departing {
+            s += &format!(
+                "rudder {:.2} deg: {}\n",
+                p.rudder_command_deg,
+                stability_line(p.stability.as_ref())
+            );
+        }
         s += &wrote(&files);
         s
     });
@@ -788,6 +886,7 @@ pub fn simulate_cmd(
     }
     let (start, base) = initial_condition(&m, &sc)?;
     sc.plan.base = base;
+    let mut autopilot = sc.autopilot(&start);
     let fail = |e: String| {
         Failure::Input(format!(
             "scenario {}: {e}{}",
@@ -805,16 +904,28 @@ pub fn simulate_cmd(
             let mut set = OutputSet::begin(dir)?;
             let mut csv = set.create("time_history.csv")?;
             let progress = std::io::stderr().is_terminal() && rows_est > 2e5;
-            let rec = record_csv(
-                &m,
-                &start,
-                &sc.plan,
-                sc.integrator,
-                sc.duration_s,
-                sc.output_interval_s,
-                &mut csv,
-                progress,
-            )
+            let rec = match autopilot.as_mut() {
+                Some(ap) => record_csv_with(
+                    &m,
+                    &start,
+                    ap,
+                    sc.integrator,
+                    sc.duration_s,
+                    sc.output_interval_s,
+                    &mut csv,
+                    progress,
+                ),
+                None => record_csv(
+                    &m,
+                    &start,
+                    &sc.plan,
+                    sc.integrator,
+                    sc.duration_s,
+                    sc.output_interval_s,
+                    &mut csv,
+                    progress,
+                ),
+            }
             .map_err(fail)?;
             crate::files::finish(csv, "time_history.csv")?;
             write_figure(
@@ -829,22 +940,23 @@ pub fn simulate_cmd(
             let mut sat = SaturationLog::default();
             let mut rows = 0usize;
             let mut last = start;
-            let stats = sim::simulate_sampled(
-                &m,
-                &start,
-                &sc.plan,
-                sc.integrator,
-                sc.duration_s,
-                sc.output_interval_s,
-                |t, s, u| {
-                    sat.add(t, limits::applied(&m, u).1);
-                    rows += 1;
-                    last = *s;
-                    true
-                },
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            (stats, rows, sat, last, Vec::new())
+            let observe = |t: f64, s: &State, u: &Inputs| {
+                sat.add(t, limits::applied(&m, u).1);
+                rows += 1;
+                last = *s;
+                true
+            };
+            let (dur, dt) = (sc.duration_s, sc.output_interval_s);
+            match autopilot.as_mut() {
+                Some(ap) => {
+                    sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
+                }
+                None => {
+                    sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
+                }
+            }
+            .map_err(|e| fail(e.to_string()))
+            .map(|stats| (stats, rows, sat, last, Vec::new()))?
         }
     };
     let wall = t0.elapsed().as_secs_f64();
@@ -908,6 +1020,41 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
+    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+        sim::simulate_sampled(
+            m, initial, plan, integrator, duration_s, interval_s, observe,
+        )
+    })
+}
+
+/// As [`record_csv`], with any [`sim::Controller`] (a scenario's holds) instead of a plan.
+#[allow(clippy::too_many_arguments)]
+pub fn record_csv_with<W: Write>(
+    m: &Model,
+    initial: &State,
+    ctl: &mut dyn sim::Controller,
+    integrator: sim::Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+) -> Result<Recording, String> {
+    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+        sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
+    })
+}
+
+type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;
+
+fn record_csv_by<W: Write>(
+    m: &Model,
+    initial: &State,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+    fly: impl FnOnce(Observer) -> Result<sim::SimStats, sim::SimError>,
+) -> Result<Recording, String> {
     writeln!(w, "{}", csv_header(m)).map_err(|e| e.to_string())?;
     let rows_est = (duration_s / interval_s).floor() as usize + 2;
     let stride = rows_est.div_ceil(PLOT_ROWS).max(1);
@@ -918,54 +1065,46 @@ pub fn record_csv<W: Write>(
     let mut k = 0usize;
     let mut sat = SaturationLog::default();
     let mut last = *initial;
-    let stats = sim::simulate_sampled(
-        m,
-        initial,
-        plan,
-        integrator,
-        duration_s,
-        interval_s,
-        |t, s, u| {
-            let row = csv_row(m, t, s, u, &mut line);
-            sat.add(t, row.saturation);
-            if let Err(e) = writeln!(w, "{line}") {
-                io_err = Some(e);
-                return false;
+    let stats = fly(&mut |t, s, u| {
+        let row = csv_row(m, t, s, u, &mut line);
+        sat.add(t, row.saturation);
+        if let Err(e) = writeln!(w, "{line}") {
+            io_err = Some(e);
+            return false;
+        }
+        let at_end = t >= duration_s - 1e-9 * interval_s;
+        if k.is_multiple_of(stride) || at_end {
+            let (phi, theta, _) = s.euler();
+            let ap = row.applied;
+            plot_rows.push([
+                t,
+                row.airspeed_m_s,
+                row.alpha_rad.to_degrees(),
+                row.beta_rad.to_degrees(),
+                s.omega_rad_s.y.to_degrees(),
+                s.omega_rad_s.z.to_degrees(),
+                theta.to_degrees(),
+                phi.to_degrees(),
+                ap.elevator_rad.to_degrees(),
+                ap.rudder_rad.to_degrees(),
+                ap.thrust_n,
+            ]);
+        }
+        k += 1;
+        last = *s;
+        if progress {
+            let pct = (100.0 * t / duration_s) as i32;
+            if pct != last_pct {
+                last_pct = pct;
+                let _ = write!(
+                    std::io::stderr(),
+                    "\r[{:<50}] {pct:3}%",
+                    "#".repeat((pct / 2) as usize)
+                );
             }
-            let at_end = t >= duration_s - 1e-9 * interval_s;
-            if k.is_multiple_of(stride) || at_end {
-                let (phi, theta, _) = s.euler();
-                let ap = row.applied;
-                plot_rows.push([
-                    t,
-                    row.airspeed_m_s,
-                    row.alpha_rad.to_degrees(),
-                    row.beta_rad.to_degrees(),
-                    s.omega_rad_s.y.to_degrees(),
-                    s.omega_rad_s.z.to_degrees(),
-                    theta.to_degrees(),
-                    phi.to_degrees(),
-                    ap.elevator_rad.to_degrees(),
-                    ap.rudder_rad.to_degrees(),
-                    ap.thrust_n,
-                ]);
-            }
-            k += 1;
-            last = *s;
-            if progress {
-                let pct = (100.0 * t / duration_s) as i32;
-                if pct != last_pct {
-                    last_pct = pct;
-                    let _ = write!(
-                        std::io::stderr(),
-                        "\r[{:<50}] {pct:3}%",
-                        "#".repeat((pct / 2) as usize)
-                    );
-                }
-            }
-            true
-        },
-    )
+        }
+        true
+    })
     .map_err(|e| e.to_string())?;
     if progress {
         crate::warn!("");
