@@ -829,6 +829,7 @@ pub fn equilibrium_stability(m: &Model, eq: &TrimResult) -> Option<EquilibriumSt
         1.0,
     ];
     let mut roots: Vec<EquilibriumRoot> = linear::eigen(&a)
+        .ok()?
         .into_iter()
         .map(|(lambda, v)| {
             let share = |r: std::ops::Range<usize>| -> f64 {
