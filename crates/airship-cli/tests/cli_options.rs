@@ -413,7 +413,7 @@ fn variation_paths_reach_every_fin_and_the_right_index() {
     let spec: airship_core::VehicleSpec = v.try_into().unwrap();
     assert_eq!(spec.fins.len(), 4);
     assert!(spec.fins.iter().all(|f| f.stall_angle_deg == 17.5));
-    assert_eq!(spec.mass.cg_m, [0.0, 0.0, 4.25]);
+    assert_eq!(spec.mass.as_ref().unwrap().cg_m, [0.0, 0.0, 4.25]);
     let spans: Vec<f64> = spec.fins.iter().map(|f| f.span_m).collect();
     assert_eq!(spans, [4.25, 3.0, 4.25, 4.25]);
 }

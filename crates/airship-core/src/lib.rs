@@ -16,6 +16,8 @@ pub mod fin;
 pub mod hull;
 pub mod limits;
 pub mod linear;
+pub mod mass;
+pub mod mixing;
 pub mod model;
 pub mod modes;
 pub(crate) mod quad;

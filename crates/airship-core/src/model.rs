@@ -11,7 +11,10 @@ use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
-use crate::vehicle::{show, FinAddedMassCoupling, InertiaPoint, SpecError, VehicleSpec};
+use crate::mass::{self as massprops, ComponentMass};
+use crate::vehicle::{
+    show, FinAddedMassCoupling, InertiaPoint, SpecError, ThrusterSpec, VehicleSpec,
+};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// One fin with everything its terms need.
@@ -77,6 +80,8 @@ pub struct Model {
     /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
     pub(crate) fin_batches: Vec<Option<FinBatch>>,
     pub(crate) thrusters: Vec<Thruster>,
+    /// The `[[masses]]` components in the body frame (empty for a `[mass]` vehicle).
+    pub(crate) mass_components: Vec<ComponentMass>,
     /// This model's identity (unique per `Model::new`), so a [`crate::ControlCache`] filled
     /// for another model is never reused for this one.
     pub(crate) id: u64,
@@ -133,9 +138,205 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
-/// Parallel-axis shift m (|d|^2 I - d d^T).
-fn steiner(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
-    m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
+use crate::mass::steiner;
+
+/// The vehicle's mass properties in the body frame, from `[mass]` or `[[masses]]` (in the file's
+/// datum), with the checks that need the hull's CV: the stations of the CG and of every component,
+/// overflow, the moments' bound and positive definiteness.
+struct ResolvedMass {
+    total_kg: f64,
+    cg_m: Vector3<f64>,
+    inertia_cv_kg_m2: Matrix3<f64>,
+    inertia_cg_kg_m2: Matrix3<f64>,
+    components: Vec<ComponentMass>,
+}
+
+fn station_err(field: String, what: &str, x: f64, station: f64, hull: &Hull) -> SpecError {
+    spec_err(
+        field,
+        format!(
+            "{what} (x = {} m, station {} m from the nose) lies outside the hull's \
+             length (stations 0..{} m, the CV at {:.3} m): the mass includes the \
+             envelope and its gas, so the CG lies within the hull",
+            show(x),
+            show((station * 1e3).round() / 1e3),
+            hull.length_m,
+            hull.cv_from_nose_m
+        ),
+    )
+}
+
+fn resolve_mass(spec: &VehicleSpec, hull: &Hull) -> Result<ResolvedMass, SpecError> {
+    let (l, d) = (spec.hull.length_m, spec.hull.max_diameter_m);
+    let cv = hull.cv_from_nose_m;
+    let datum = spec.datum;
+    // Field names for the checks on the whole: `mass.*`, or the components'.
+    let (r, total_field, inertia_field, components) = match &spec.mass {
+        Some(ms) => {
+            // The CG's station along the hull (its distance from the axis is checked by
+            // `validate`). The CV datum keeps today's arithmetic exactly.
+            let (cg_station, x_written) = match datum {
+                crate::vehicle::Datum::Cv => (cv - ms.cg_m[0], ms.cg_m[0]),
+                crate::vehicle::Datum::Nose => (ms.cg_m[0], cv - ms.cg_m[0]),
+            };
+            if !(0.0..=l).contains(&cg_station) {
+                return Err(station_err(
+                    "mass.cg_m[0]".into(),
+                    "the CG",
+                    x_written,
+                    cg_station,
+                    hull,
+                ));
+            }
+            let m = ms.total_kg;
+            let cg = Vector3::from(datum.position_to_cv(ms.cg_m, cv));
+            let j = datum.inertia_to_cv(&ms.inertia_kg_m2);
+            let stated = massprops::tensor(j.ixx, j.iyy, j.izz, j.ixy, j.ixz, j.iyz);
+            let inertia_cv = match ms.inertia_about {
+                InertiaPoint::Cv => stated,
+                InertiaPoint::Cg => stated + steiner(m, &cg),
+            };
+            let inertia_cg = match ms.inertia_about {
+                InertiaPoint::Cv => stated - steiner(m, &cg),
+                InertiaPoint::Cg => stated,
+            };
+            (
+                ResolvedMass {
+                    total_kg: m,
+                    cg_m: cg,
+                    inertia_cv_kg_m2: inertia_cv,
+                    inertia_cg_kg_m2: inertia_cg,
+                    components: Vec::new(),
+                },
+                "mass.total_kg".to_string(),
+                "mass.inertia_kg_m2".to_string(),
+                false,
+            )
+        }
+        None => {
+            let mut comps = Vec::with_capacity(spec.masses.len());
+            for (i, c) in spec.masses.iter().enumerate() {
+                let station = match datum {
+                    crate::vehicle::Datum::Cv => cv - c.position_m[0],
+                    crate::vehicle::Datum::Nose => c.position_m[0],
+                };
+                let pos = Vector3::from(datum.position_to_cv(c.position_m, cv));
+                if !(0.0..=l).contains(&station) {
+                    return Err(station_err(
+                        format!("masses[{i}].position_m[0]"),
+                        "the component",
+                        pos.x,
+                        station,
+                        hull,
+                    ));
+                }
+                let j = c
+                    .inertia_kg_m2
+                    .as_ref()
+                    .map(|j| {
+                        let j = datum.inertia_to_cv(j);
+                        massprops::tensor(j.ixx, j.iyy, j.izz, j.ixy, j.ixz, j.iyz)
+                    })
+                    .unwrap_or_else(Matrix3::zeros);
+                comps.push(ComponentMass {
+                    name: c.name.clone(),
+                    mass_kg: c.mass_kg,
+                    position_m: pos,
+                    inertia_kg_m2: j,
+                });
+            }
+            // The heaviest component is the one to name when a sum overflows.
+            let heaviest = (0..comps.len())
+                .max_by(|&a, &b| comps[a].mass_kg.total_cmp(&comps[b].mass_kg))
+                .unwrap_or(0);
+            let p = massprops::combine(&comps);
+            if p.total_kg.is_finite() && p.total_kg <= 0.0 {
+                return Err(spec_err(
+                    "masses",
+                    "the components' total mass must be greater than zero",
+                ));
+            }
+            (
+                ResolvedMass {
+                    total_kg: p.total_kg,
+                    cg_m: p.cg_m,
+                    inertia_cv_kg_m2: p.inertia_cv_kg_m2,
+                    inertia_cg_kg_m2: p.inertia_cg_kg_m2,
+                    components: comps,
+                },
+                format!("masses[{heaviest}].mass_kg"),
+                "masses".to_string(),
+                true,
+            )
+        }
+    };
+    let (m, cg) = (r.total_kg, r.cg_m);
+    // m times the CG offset (the mass matrix's coupling) and m |cg|^2 (the parallel-axis
+    // shift) must stay finite: the CG lies within the hull, so only the mass can overflow them.
+    let coupling = m * cg.amax();
+    if !(m.is_finite()
+        && cg.iter().all(|v| v.is_finite())
+        && coupling.is_finite()
+        && (coupling * cg.amax()).is_finite())
+    {
+        return Err(spec_err(
+            total_field,
+            format!(
+                "{} kg is far too large: with the CG {} m from the CV the mass matrix \
+                 (m times the CG offset, and its square) overflows finite arithmetic",
+                show(if components {
+                    spec.masses.iter().map(|c| c.mass_kg).fold(0.0, f64::max)
+                } else {
+                    m
+                }),
+                show(cg.norm())
+            ),
+        ));
+    }
+    if !(r.inertia_cv_kg_m2.iter().chain(r.inertia_cg_kg_m2.iter())).all(|v| v.is_finite()) {
+        return Err(spec_err(
+            inertia_field,
+            "far too large: the tensor moved between the CG and the CV overflows finite arithmetic",
+        ));
+    }
+    // No body whose mass lies within the hull's extent of its CG has a moment above
+    // m (L^2 + D^2), the whole mass at that distance (a real airship's are about 0.05 m L^2).
+    let i_max = m * (l * l + d * d);
+    for (k, name) in ["ixx", "iyy", "izz"].iter().enumerate() {
+        let i_k = r.inertia_cg_kg_m2[(k, k)];
+        if i_k > i_max {
+            return Err(spec_err(
+                if components {
+                    "masses".to_string()
+                } else {
+                    format!("mass.inertia_kg_m2.{name}")
+                },
+                format!(
+                    "far too large: {} kg m^2 about the CG exceeds m (L^2 + D^2) = {} kg m^2, \
+                     the whole mass at the hull's length and diameter from the CG",
+                    show(i_k),
+                    show(i_max)
+                ),
+            ));
+        }
+    }
+    // Scaled to its largest entry, so that huge (finite) components cannot overflow the
+    // eigenvalue computation into NaN and slip through.
+    let scale = r.inertia_cg_kg_m2.amax();
+    let eig_min = (r.inertia_cg_kg_m2 / scale).symmetric_eigenvalues().min();
+    if eig_min.is_nan() || eig_min <= 0.0 {
+        return Err(spec_err(
+            if components { "masses" } else { "mass.inertia_kg_m2" },
+            if components {
+                "the components' inertia about their CG is not positive definite (they all lie \
+                 on one line and none has an inertia of its own: give the envelope's or the \
+                 gas's inertia)"
+            } else {
+                "the inertia tensor about the CG is not positive definite"
+            },
+        ));
+    }
+    Ok(r)
 }
 
 fn spec_err(field: impl Into<String>, message: impl Into<String>) -> SpecError {
@@ -166,6 +367,45 @@ fn fin_size_err(spec: &VehicleSpec, i: usize) -> SpecError {
                 show(f.span_m)
             ),
         ),
+    }
+}
+
+/// Gains for the flaps whose file gives none (all three omitted), from the layout of those flaps
+/// ([`crate::mixing`]): each flap's lift wrench per radian at small deflection.
+fn derive_mixing(spec: &VehicleSpec, fins: &mut [FinModel], length_m: f64) {
+    let derived: Vec<usize> = spec
+        .fins
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.control.as_ref().is_some_and(|c| !c.has_explicit_gains()))
+        .map(|(i, _)| i)
+        .collect();
+    if derived.is_empty() {
+        return;
+    }
+    let columns: Vec<Vector6<f64>> = derived
+        .iter()
+        .filter_map(|&i| fins[i].flap.as_ref())
+        .map(|fl| {
+            let w = crate::terms::Wrench::at(
+                fl.area_m2 * fl.cl_delta * fl.eta_d.at(0.0) * fl.normal,
+                &fl.center_of_pressure_m,
+            );
+            Vector6::new(
+                w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z,
+            )
+        })
+        .collect();
+    let [e, r, a] = crate::mixing::derive(&columns, length_m);
+    for (k, &i) in derived.iter().enumerate() {
+        if let Some(fl) = fins[i].flap.as_mut() {
+            fl.gains = SurfaceCommands {
+                elevator: e[k],
+                rudder: r[k],
+                aileron: a[k],
+            };
+            fl.gains_derived = true;
+        }
     }
 }
 
@@ -207,87 +447,14 @@ impl Model {
                 ),
             ));
         }
-        // The CG's station along the hull (its distance from the axis is checked by `validate`).
-        let cg_station = hull.cv_from_nose_m - spec.mass.cg_m[0];
-        if !(0.0..=l).contains(&cg_station) {
-            return Err(spec_err(
-                "mass.cg_m[0]",
-                format!(
-                    "the CG (x = {} m, station {} m from the nose) lies outside the hull's \
-                     length (stations 0..{l} m, the CV at {:.3} m): the mass includes the \
-                     envelope and its gas, so the CG lies within the hull",
-                    show(spec.mass.cg_m[0]),
-                    show((cg_station * 1e3).round() / 1e3),
-                    hull.cv_from_nose_m
-                ),
-            ));
-        }
         let env = &spec.environment;
         let rho = env.air_density_kg_m3;
         let lamb = factors::lamb(hull.fineness());
         let ae = &spec.aerodynamics;
 
-        let m = spec.mass.total_kg;
-        let cg = Vector3::from(spec.mass.cg_m);
-        let j = &spec.mass.inertia_kg_m2;
-        let stated = Matrix3::new(
-            j.ixx, -j.ixy, -j.ixz, -j.ixy, j.iyy, -j.iyz, -j.ixz, -j.iyz, j.izz,
-        );
-        let inertia_cv = match spec.mass.inertia_about {
-            InertiaPoint::Cv => stated,
-            InertiaPoint::Cg => stated + steiner(m, &cg),
-        };
-        let inertia_cg = match spec.mass.inertia_about {
-            InertiaPoint::Cv => stated - steiner(m, &cg),
-            InertiaPoint::Cg => stated,
-        };
-        // m times the CG offset (the mass matrix's coupling) and m |cg|^2 (the parallel-axis
-        // shift) must stay finite: the CG lies within the hull, so only the mass can overflow them.
-        let coupling = m * cg.amax();
-        if !(coupling.is_finite() && (coupling * cg.amax()).is_finite()) {
-            return Err(spec_err(
-                "mass.total_kg",
-                format!(
-                    "{} kg is far too large: with the CG {} m from the CV the mass matrix \
-                     (m times the CG offset, and its square) overflows finite arithmetic",
-                    show(m),
-                    show(cg.norm())
-                ),
-            ));
-        }
-        if !(inertia_cv.iter().chain(inertia_cg.iter())).all(|v| v.is_finite()) {
-            return Err(spec_err(
-                "mass.inertia_kg_m2",
-                "far too large: the tensor moved between the CG and the CV overflows finite arithmetic",
-            ));
-        }
-        // No body whose mass lies within the hull's extent of its CG has a moment above
-        // m (L^2 + D^2), the whole mass at that distance (a real airship's are about 0.05 m L^2).
-        let i_max = m * (l * l + d * d);
-        for (k, name) in ["ixx", "iyy", "izz"].iter().enumerate() {
-            let i_k = inertia_cg[(k, k)];
-            if i_k > i_max {
-                return Err(spec_err(
-                    format!("mass.inertia_kg_m2.{name}"),
-                    format!(
-                        "far too large: {} kg m^2 about the CG exceeds m (L^2 + D^2) = {} kg m^2, \
-                         the whole mass at the hull's length and diameter from the CG",
-                        show(i_k),
-                        show(i_max)
-                    ),
-                ));
-            }
-        }
-        // Scaled to its largest entry, so that huge (finite) components cannot overflow the
-        // eigenvalue computation into NaN and slip through.
-        let scale = inertia_cg.amax();
-        let eig_min = (inertia_cg / scale).symmetric_eigenvalues().min();
-        if eig_min.is_nan() || eig_min <= 0.0 {
-            return Err(spec_err(
-                "mass.inertia_kg_m2",
-                "the inertia tensor about the CG is not positive definite",
-            ));
-        }
+        let mp = resolve_mass(spec, &hull)?;
+        let (m, cg, inertia_cv) =
+            (mp.total_kg, mp.cg_m, mp.inertia_cv_kg_m2);
         let mut mass_matrix = Matrix6::zeros();
         mass_matrix
             .fixed_view_mut::<3, 3>(0, 0)
@@ -385,10 +552,11 @@ impl Model {
                     let dcm = factors::flap_dcm_dcl(c.chord_ratio);
                     let station = geom.le_station(s_mid) + (0.25 - dcm) * geom.mid_chord_m;
                     Flap::new(
+                        // Gains the file omits are derived below, from every fin's flap.
                         SurfaceCommands {
-                            elevator: c.elevator_gain,
-                            rudder: c.rudder_gain,
-                            aileron: c.aileron_gain,
+                            elevator: c.elevator_gain.unwrap_or(0.0),
+                            rudder: c.rudder_gain.unwrap_or(0.0),
+                            aileron: c.aileron_gain.unwrap_or(0.0),
                         },
                         c.max_deflection_deg.to_radians(),
                         kappa * geom.section_lift_slope * tau * k3d,
@@ -446,6 +614,9 @@ impl Model {
                 }
             })
             .collect();
+
+        let mut fins = fins;
+        derive_mixing(spec, &mut fins, l);
 
         let derived = [
             crossflow.forward.int_2r_x,
@@ -507,7 +678,17 @@ impl Model {
                 .map(|c| FinBatch::new(c.iter().map(|f| &f.aero)))
                 .collect(),
             fins,
-            thrusters: spec.thrusters.iter().map(Thruster::new).collect(),
+            thrusters: spec
+                .thrusters
+                .iter()
+                .map(|t| {
+                    Thruster::new(&ThrusterSpec {
+                        position_m: spec.datum.position_to_cv(t.position_m, hull.cv_from_nose_m),
+                        ..t.clone()
+                    })
+                })
+                .collect(),
+            mass_components: mp.components,
             hull,
         })
     }
@@ -598,9 +779,24 @@ impl Model {
     pub fn fins(&self) -> &[FinModel] {
         &self.fins
     }
-    /// The thrusters, in file order.
+    /// The thrusters, in file order (positions in the body frame, whatever the file's datum).
     pub fn thrusters(&self) -> &[Thruster] {
         &self.thrusters
+    }
+    /// The `[[masses]]` components in the body frame, in file order (empty for a `[mass]` file).
+    pub fn mass_components(&self) -> &[ComponentMass] {
+        &self.mass_components
+    }
+    /// Inertia tensor about the CG, body axes (kg m^2).
+    pub fn inertia_cg(&self) -> Matrix3<f64> {
+        self.inertia_cv - steiner(self.mass_kg, &self.cg_m)
+    }
+    /// A body-frame position measured from the nose: (station aft, y starboard, z up).
+    pub fn from_nose(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::from(crate::vehicle::cv_to_nose(
+            [p.x, p.y, p.z],
+            self.hull.cv_from_nose_m,
+        ))
     }
 
     /// The same vehicle in air of another density: every density-dependent quantity (M_A, M + M_A
@@ -676,7 +872,7 @@ mod tests {
         assert_eq!(op.apply(&x), a * x);
         // A CG off the plane of symmetry couples them.
         let mut spec = skyship_spec();
-        spec.mass.cg_m[1] = 0.3;
+        spec.mass.as_mut().unwrap().cg_m[1] = 0.3;
         assert!(!Model::new(&spec).unwrap().total_mass.is_split());
     }
 

@@ -14,10 +14,20 @@ pub struct VehicleSpec {
     pub name: String,
     #[serde(default)]
     pub description: String,
+    /// The frame of the positions `mass.cg_m`, `masses[].position_m` and `thrusters[].position_m`
+    /// (and of the inertia products that go with them); default the CV frame.
+    #[serde(default, skip_serializing_if = "Datum::is_cv")]
+    pub datum: Datum,
     pub hull: HullSpec,
     #[serde(default)]
     pub fins: Vec<FinSpec>,
-    pub mass: MassSpec,
+    /// The whole vehicle's mass properties; give either this or `masses`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<MassSpec>,
+    /// Named components, from which the total mass, CG and inertia are derived (parallel-axis
+    /// theorem); give either these or `mass`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub masses: Vec<MassComponent>,
     #[serde(default)]
     pub thrusters: Vec<ThrusterSpec>,
     pub aerodynamics: AeroSpec,
@@ -87,13 +97,85 @@ pub struct ControlSurfaceSpec {
     /// Mixing gains from each command (rad per rad) to this flap's deflection. A positive flap
     /// deflection moves its trailing edge so that the fin's force is along the fin normal
     /// n = (0, cos Phi_F, -sin Phi_F): up on the starboard fin, down on the port fin, to starboard
-    /// on the lower fin, to port on the upper fin.
-    #[serde(default)]
-    pub elevator_gain: f64,
-    #[serde(default)]
-    pub rudder_gain: f64,
-    #[serde(default)]
-    pub aileron_gain: f64,
+    /// on the lower fin, to port on the upper fin. If any of the three is given, the flap uses the
+    /// given ones (an omitted one is 0); if all three are omitted, `Model::new` derives them from
+    /// the fin layout ([`crate::mixing`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevator_gain: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rudder_gain: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aileron_gain: Option<f64>,
+}
+
+impl ControlSurfaceSpec {
+    /// Whether the mixing gains are written (any of the three); otherwise they are derived.
+    pub fn has_explicit_gains(&self) -> bool {
+        self.elevator_gain.is_some() || self.rudder_gain.is_some() || self.aileron_gain.is_some()
+    }
+}
+
+/// The frame positions are written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Datum {
+    /// Origin at the hull's centre of volume, x forward, y starboard, z down (the body frame).
+    #[default]
+    Cv,
+    /// Origin at the nose on the hull's axis, x aft (the station), y starboard, z up: the
+    /// structural frame of JSBSim and of most weight statements. It is the body frame turned
+    /// 180 deg about y (a rotation, not a mirror), so it keeps right-handed products of inertia:
+    /// I_xz keeps its sign, I_xy and I_yz change theirs.
+    Nose,
+}
+
+impl Datum {
+    pub fn is_cv(&self) -> bool {
+        *self == Datum::Cv
+    }
+
+    /// A position written in this datum, in the body (CV) frame; `cv_station_m` is the CV's
+    /// distance from the nose. The CV datum returns the numbers as written (no arithmetic).
+    pub fn position_to_cv(&self, p: [f64; 3], cv_station_m: f64) -> [f64; 3] {
+        match self {
+            Datum::Cv => p,
+            Datum::Nose => [cv_station_m - p[0], p[1], -p[2]],
+        }
+    }
+
+    /// Inertia components written in this datum's axes, in body axes: the turn about y flips x
+    /// and z, so the products with one of them (I_xy, I_yz) change sign.
+    pub fn inertia_to_cv(&self, j: &InertiaSpec) -> InertiaSpec {
+        match self {
+            Datum::Cv => j.clone(),
+            Datum::Nose => InertiaSpec {
+                ixy: -j.ixy,
+                iyz: -j.iyz,
+                ..j.clone()
+            },
+        }
+    }
+}
+
+/// A body-frame (CV) position as measured from the nose: (station aft of the nose, y starboard,
+/// z up), the inverse of [`Datum::position_to_cv`] for [`Datum::Nose`].
+pub fn cv_to_nose(p: [f64; 3], cv_station_m: f64) -> [f64; 3] {
+    [cv_station_m - p[0], p[1], -p[2]]
+}
+
+/// One mass component (`[[masses]]`): the lifting gas and ballonet air are components like any
+/// other (their mass, not their buoyancy, which the model computes from the hull's volume).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassComponent {
+    pub name: String,
+    /// At least 0 (an empty ballonet or tank may stay in the file as 0).
+    pub mass_kg: f64,
+    /// The component's own CG, in the file's datum.
+    pub position_m: [f64; 3],
+    /// About the component's own CG, in the datum's axes; absent = a point mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<InertiaSpec>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -402,47 +484,38 @@ impl VehicleSpec {
                     0.0,
                     90.0,
                 )?;
-                finite(&p("control.elevator_gain"), c.elevator_gain)?;
-                finite(&p("control.rudder_gain"), c.rudder_gain)?;
-                finite(&p("control.aileron_gain"), c.aileron_gain)?;
+                for (k, g) in [
+                    ("elevator_gain", c.elevator_gain),
+                    ("rudder_gain", c.rudder_gain),
+                    ("aileron_gain", c.aileron_gain),
+                ] {
+                    if let Some(g) = g {
+                        finite(&p(&format!("control.{k}")), g)?;
+                    }
+                }
             }
         }
-        let m = &self.mass;
-        positive("mass.total_kg", m.total_kg)?;
-        for (k, v) in m.cg_m.iter().enumerate() {
-            finite(&format!("mass.cg_m[{k}]"), *v)?;
-        }
-        // The mass includes the envelope and the gas inside it, and the gondola hangs close under
-        // it, so a real airship's CG lies within the hull. A CG outside the cylinder enclosing the
-        // hull (radius max_diameter_m / 2) is a typo, and beyond the model (a rigid hull). The
-        // station along the hull is checked by `Model::new`, which knows where the CV is.
-        let radial = m.cg_m[1].hypot(m.cg_m[2]);
-        let r_max = 0.5 * h.max_diameter_m;
-        if radial > r_max {
-            return Err(err(
-                "mass.cg_m",
-                format!(
-                    "the CG lies {} m from the hull's axis, outside the hull (largest radius {} \
-                     m): the mass includes the envelope and its gas, so the CG lies within the hull",
-                    show(radial),
-                    show(r_max)
-                ),
-            ));
-        }
-        let j = &m.inertia_kg_m2;
-        let (a, b, c) = (
-            positive("mass.inertia_kg_m2.ixx", j.ixx)?,
-            positive("mass.inertia_kg_m2.iyy", j.iyy)?,
-            positive("mass.inertia_kg_m2.izz", j.izz)?,
-        );
-        finite("mass.inertia_kg_m2.ixy", j.ixy)?;
-        finite("mass.inertia_kg_m2.ixz", j.ixz)?;
-        finite("mass.inertia_kg_m2.iyz", j.iyz)?;
-        if a + b < c || a + c < b || b + c < a {
-            return Err(err(
-                "mass.inertia_kg_m2",
-                "principal moments violate the triangle inequality (no real body has them)",
-            ));
+        match (&self.mass, self.masses.is_empty()) {
+            (Some(m), true) => validate_mass(m, h)?,
+            (None, false) => {
+                for (i, c) in self.masses.iter().enumerate() {
+                    validate_component(i, c, h)?;
+                }
+            }
+            (Some(_), false) => {
+                return Err(err(
+                    "masses",
+                    "both [mass] and [[masses]] are given: give exactly one (the whole \
+                     vehicle's mass, CG and inertia, or its components)",
+                ))
+            }
+            (None, true) => {
+                return Err(err(
+                    "mass",
+                    "missing: give exactly one of [mass] (the whole vehicle's total_kg, cg_m and \
+                     inertia) or [[masses]] (its components)",
+                ))
+            }
         }
         for (i, t) in self.thrusters.iter().enumerate() {
             let p = |k: &str| format!("thrusters[{i}].{k}");
@@ -497,4 +570,131 @@ impl VehicleSpec {
         }
         Ok(())
     }
+}
+
+/// `[mass]`: finite, positive mass and moments, CG within the hull's enclosing cylinder (its
+/// station is checked by `Model::new`, which knows where the CV is), a possible inertia.
+fn validate_mass(m: &MassSpec, h: &HullSpec) -> Result<(), SpecError> {
+        positive("mass.total_kg", m.total_kg)?;
+    for (k, v) in m.cg_m.iter().enumerate() {
+        finite(&format!("mass.cg_m[{k}]"), *v)?;
+    }
+    // The mass includes the envelope and the gas inside it, and the gondola hangs close under
+    // it, so a real airship's CG lies within the hull. A CG outside the cylinder enclosing the
+    // hull (radius max_diameter_m / 2) is a typo, and beyond the model (a rigid hull). The
+    // station along the hull is checked by `Model::new`, which knows where the CV is.
+    let radial = m.cg_m[1].hypot(m.cg_m[2]);
+    let r_max = 0.5 * h.max_diameter_m;
+    if radial > r_max {
+        return Err(err(
+            "mass.cg_m",
+            format!(
+                "the CG lies {} m from the hull's axis, outside the hull (largest radius {} \
+                 m): the mass includes the envelope and its gas, so the CG lies within the hull",
+                show(radial),
+                show(r_max)
+            ),
+        ));
+    }
+    let j = &m.inertia_kg_m2;
+    let (a, b, c) = (
+        positive("mass.inertia_kg_m2.ixx", j.ixx)?,
+        positive("mass.inertia_kg_m2.iyy", j.iyy)?,
+        positive("mass.inertia_kg_m2.izz", j.izz)?,
+    );
+    finite("mass.inertia_kg_m2.ixy", j.ixy)?;
+    finite("mass.inertia_kg_m2.ixz", j.ixz)?;
+    finite("mass.inertia_kg_m2.iyz", j.iyz)?;
+    if a + b < c || a + c < b || b + c < a {
+        return Err(err(
+            "mass.inertia_kg_m2",
+            "principal moments violate the triangle inequality (no real body has them)",
+        ));
+    }
+    Ok(())
+}
+
+/// The largest moment any body of mass m may have about its own CG when it lies within the hull:
+/// the whole mass at the hull's length and diameter, m (L^2 + D^2).
+fn moment_bound(m: f64, h: &HullSpec) -> f64 {
+    m * (h.length_m * h.length_m + h.max_diameter_m * h.max_diameter_m)
+}
+
+/// `[[masses]]` element i: finite, mass >= 0, position within the hull's enclosing cylinder (the
+/// station is checked by `Model::new`), and an inertia a real body can have: moments >= 0 obeying
+/// the triangle inequality, a positive semi-definite tensor (a point mass or a rod is allowed: the
+/// combined inertia must be positive definite, which `Model::new` checks), none above
+/// m (L^2 + D^2), and zero for a zero mass.
+fn validate_component(i: usize, c: &MassComponent, h: &HullSpec) -> Result<(), SpecError> {
+    let p = |k: &str| format!("masses[{i}].{k}");
+    non_negative(&p("mass_kg"), c.mass_kg)?;
+    for (k, v) in c.position_m.iter().enumerate() {
+        finite(&p(&format!("position_m[{k}]")), *v)?;
+    }
+    // Both datums share the hull's axis, so the distance from it is the same in either.
+    let radial = c.position_m[1].hypot(c.position_m[2]);
+    let r_max = 0.5 * h.max_diameter_m;
+    if radial > r_max {
+        return Err(err(
+            p("position_m"),
+            format!(
+                "the component lies {} m from the hull's axis, outside the cylinder enclosing \
+                 the hull (radius {} m): every part of an airship (gas, envelope, gondola, \
+                 ballast) lies within it",
+                show(radial),
+                show(r_max)
+            ),
+        ));
+    }
+    let Some(j) = &c.inertia_kg_m2 else {
+        return Ok(());
+    };
+    let f = |k: &str| p(&format!("inertia_kg_m2.{k}"));
+    let (a, b, cc) = (
+        non_negative(&f("ixx"), j.ixx)?,
+        non_negative(&f("iyy"), j.iyy)?,
+        non_negative(&f("izz"), j.izz)?,
+    );
+    finite(&f("ixy"), j.ixy)?;
+    finite(&f("ixz"), j.ixz)?;
+    finite(&f("iyz"), j.iyz)?;
+    let bound = moment_bound(c.mass_kg, h);
+    for (k, v) in [("ixx", a), ("iyy", b), ("izz", cc)] {
+        if v > bound {
+            return Err(err(
+                f(k),
+                format!(
+                    "{} kg m^2 exceeds m (L^2 + D^2) = {} kg m^2, the component's whole mass at \
+                     the hull's length and diameter from its CG{}",
+                    show(v),
+                    show(bound),
+                    if c.mass_kg == 0.0 {
+                        " (a component of zero mass has no inertia)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+    }
+    if a + b < cc || a + cc < b || b + cc < a {
+        return Err(err(
+            p("inertia_kg_m2"),
+            "principal moments violate the triangle inequality (no real body has them)",
+        ));
+    }
+    let t = nalgebra::Matrix3::new(a, -j.ixy, -j.ixz, -j.ixy, b, -j.iyz, -j.ixz, -j.iyz, cc);
+    let scale = t.amax();
+    if scale > 0.0 {
+        // Scaled, so huge finite entries cannot overflow into NaN; rounding allowance 1e-12.
+        let e = (t / scale).symmetric_eigenvalues().min();
+        if e.is_nan() || e < -1e-12 {
+            return Err(err(
+                p("inertia_kg_m2"),
+                "the tensor is not positive semi-definite (the products of inertia are too \
+                 large for the moments: no real body has them)",
+            ));
+        }
+    }
+    Ok(())
 }

@@ -167,9 +167,9 @@ fn a_body_as_dense_as_the_air_moves_with_uniformly_accelerating_air() {
     let mut spec = common::skyship_spec();
     let rho = spec.environment.air_density_kg_m3;
     spec.thrusters.clear();
-    spec.mass.cg_m = [0.0; 3];
+    spec.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let volume = Model::new(&spec).unwrap().hull().volume_m3;
-    spec.mass.total_kg = rho * volume;
+    spec.mass.as_mut().unwrap().total_kg = rho * volume;
     let m = Model::new(&spec).unwrap();
     let env = AcceleratingAir {
         rho,
@@ -203,7 +203,7 @@ fn a_body_as_dense_as_the_air_moves_with_uniformly_accelerating_air() {
 
     // A body twice as heavy (buoyancy not equal to weight is irrelevant along x) lags by the
     // closed form udot = (m11 + rho V) a / (m + m11) for a CG at the CV and a body at rest.
-    spec.mass.total_kg = 2.0 * rho * volume;
+    spec.mass.as_mut().unwrap().total_kg = 2.0 * rho * volume;
     let heavy = Model::new(&spec).unwrap();
     let ax = AcceleratingAir {
         rho,
@@ -211,7 +211,7 @@ fn a_body_as_dense_as_the_air_moves_with_uniformly_accelerating_air() {
     };
     let got = heavy.accelerations_in(&ax, 0.0, &State::rest(), &Inputs::default())[0];
     let m11 = heavy.added_mass()[(0, 0)];
-    let want = (m11 + rho * volume) * 0.3 / (spec.mass.total_kg + m11);
+    let want = (m11 + rho * volume) * 0.3 / (spec.mass.as_mut().unwrap().total_kg + m11);
     assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
     let t = heavy.terms_in(&ax, 0.0, &State::rest(), &Inputs::default());
     assert!((t.added_mass_wind.force.x - m11 * 0.3).abs() < 1e-9 * m11);

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 fn neutral(mut s: airship_core::VehicleSpec) -> Model {
     let v = Model::new(&s).unwrap().hull().volume_m3;
-    s.mass.total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).unwrap()
 }
 
@@ -91,8 +91,8 @@ fn vacuum() -> Model {
     let mut s = common::skyship_spec();
     s.environment.air_density_kg_m3 = 0.0;
     s.environment.gravity_m_s2 = 0.0;
-    s.mass.cg_m = [0.4, -0.2, 3.0];
-    s.mass.inertia_kg_m2.ixz = -20000.0;
+    s.mass.as_mut().unwrap().cg_m = [0.4, -0.2, 3.0];
+    s.mass.as_mut().unwrap().inertia_kg_m2.ixz = -20000.0;
     Model::new(&s).unwrap()
 }
 
@@ -252,7 +252,7 @@ fn trim_fails_clearly_when_the_controls_cannot_hold_the_ship() {
     // 500 kg heavy with no thrusters at 5 m/s: nothing can carry 4.9 kN, the normal-force or
     // pitching equation must be named; with explicit aids the trim closes and reports them.
     let mut s = common::skyship_spec();
-    s.mass.total_kg += 500.0;
+    s.mass.as_mut().unwrap().total_kg += 500.0;
     s.thrusters.clear();
     let m = Model::new(&s).unwrap();
     let e = trim::trim(&m, &TrimRequest::level(&m, 0.0)).unwrap_err();
@@ -713,7 +713,7 @@ fn spin_error(p: f64, tol: f64, duration: f64) -> (f64, sim::SimStats) {
     let mut s = common::skyship_spec();
     s.environment.air_density_kg_m3 = 0.0;
     s.environment.gravity_m_s2 = 0.0;
-    s.mass.cg_m = [0.0; 3];
+    s.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let m = Model::new(&s).unwrap();
     let q0 = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
     let s0 = State {

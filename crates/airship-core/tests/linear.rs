@@ -38,7 +38,7 @@ fn pitch_row_of_a_matches_the_munk_derivative() {
     for t in &mut s.thrusters {
         t.position_m = [0.0, t.position_m[1], 0.0];
     }
-    s.mass.total_kg = 1.225 * Model::new(&s).unwrap().hull().volume_m3; // exactly neutral
+    s.mass.as_mut().unwrap().total_kg = 1.225 * Model::new(&s).unwrap().hull().volume_m3; // exactly neutral
     let m = Model::new(&s).unwrap();
     let tr = trim::trim(
         &m,

@@ -155,9 +155,9 @@ fn flapped(roll: f64, elev: f64, rud: f64, ail: f64) -> FinSpec {
     f.control = Some(ControlSurfaceSpec {
         chord_ratio: 0.3,
         max_deflection_deg: 30.0,
-        elevator_gain: elev,
-        rudder_gain: rud,
-        aileron_gain: ail,
+        elevator_gain: Some(elev),
+        rudder_gain: Some(rud),
+        aileron_gain: Some(ail),
     });
     f
 }
@@ -306,7 +306,7 @@ fn x_tail_mixing_gives_pure_elevator_rudder_and_aileron_wrenches() {
     // Aileron on the X tail: every flap the same way, forces cancel, a pure rolling moment.
     let mut s = common::skyship_spec();
     for f in &mut s.fins {
-        f.control.as_mut().unwrap().aileron_gain = 1.0;
+        f.control.as_mut().unwrap().aileron_gain = Some(1.0);
     }
     let xa = Model::new(&s).unwrap();
     let a = surfaces(&xa, 0.0, 0.0, d);
@@ -463,7 +463,7 @@ fn parallel_axis_theorem_moves_products_of_inertia_with_their_sign() {
     // tensor stated about the CV must give the same model. And the rigid-body mass matrix of Eq. (2)
     // has M[u][q] = m z_g, M[w][q] = -m x_g (r_g x omega with omega = q e_y).
     let mut s = common::ellipsoid_spec();
-    s.mass.cg_m = [1.0, 0.0, 2.0];
+    s.mass.as_mut().unwrap().cg_m = [1.0, 0.0, 2.0];
     let mk = 320.7;
     let m = Model::new(&s).unwrap();
     let j = m.inertia_cv();
@@ -474,11 +474,11 @@ fn parallel_axis_theorem_moves_products_of_inertia_with_their_sign() {
     let mm = m.mass_matrix();
     assert!((mm[(0, 4)] - mk * 2.0).abs() < 1e-9 && (mm[(2, 4)] + mk * 1.0).abs() < 1e-9);
     let mut s2 = s.clone();
-    s2.mass.inertia_about = airship_core::vehicle::InertiaPoint::Cv;
-    s2.mass.inertia_kg_m2.ixx = j[(0, 0)];
-    s2.mass.inertia_kg_m2.iyy = j[(1, 1)];
-    s2.mass.inertia_kg_m2.izz = j[(2, 2)];
-    s2.mass.inertia_kg_m2.ixz = 2.0 * mk;
+    s2.mass.as_mut().unwrap().inertia_about = airship_core::vehicle::InertiaPoint::Cv;
+    s2.mass.as_mut().unwrap().inertia_kg_m2.ixx = j[(0, 0)];
+    s2.mass.as_mut().unwrap().inertia_kg_m2.iyy = j[(1, 1)];
+    s2.mass.as_mut().unwrap().inertia_kg_m2.izz = j[(2, 2)];
+    s2.mass.as_mut().unwrap().inertia_kg_m2.ixz = 2.0 * mk;
     let m2 = Model::new(&s2).unwrap();
     assert!((m2.inertia_cv() - j).norm() < 1e-9);
 }

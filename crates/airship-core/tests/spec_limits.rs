@@ -27,14 +27,14 @@ fn shipped_vehicles_still_load() {
 #[test]
 fn item10_cg_far_outside_the_hull_is_refused() {
     let mut s = common::skyship_spec();
-    s.mass.cg_m = [0.0, 0.0, 1000.0];
+    s.mass.as_mut().unwrap().cg_m = [0.0, 0.0, 1000.0];
     let e = refused(&s);
     assert_eq!(e.field, "mass.cg_m");
     assert!(e.message.contains("outside the hull"), "{e}");
     // On the boundary (the largest radius, 7 m) it is accepted, as is a CG a little off axis.
-    s.mass.cg_m = [0.0, 0.0, 7.0];
+    s.mass.as_mut().unwrap().cg_m = [0.0, 0.0, 7.0];
     Model::new(&s).unwrap();
-    s.mass.cg_m = [1.0, 0.5, 5.0];
+    s.mass.as_mut().unwrap().cg_m = [1.0, 0.5, 5.0];
     Model::new(&s).unwrap();
     // Along the hull: the CG's station must lie within the hull's length.
     let cv = Model::new(&common::skyship_spec())
@@ -42,12 +42,12 @@ fn item10_cg_far_outside_the_hull_is_refused() {
         .hull()
         .cv_from_nose_m;
     for x in [cv + 0.1, cv - 52.1, 1e300, -1e300] {
-        s.mass.cg_m = [x, 0.0, 5.18];
+        s.mass.as_mut().unwrap().cg_m = [x, 0.0, 5.18];
         let e = refused(&s);
         assert_eq!(e.field, "mass.cg_m[0]", "{x}");
         assert!(e.message.contains("outside the hull's length"), "{e}");
     }
-    s.mass.cg_m = [cv - 0.1, 0.0, 0.0];
+    s.mass.as_mut().unwrap().cg_m = [cv - 0.1, 0.0, 0.0];
     Model::new(&s).unwrap();
 }
 
@@ -69,20 +69,20 @@ fn item10_fin_roll_angle_400_is_refused() {
 #[test]
 fn item11_huge_mass_names_mass_field() {
     let mut s = common::skyship_spec();
-    s.mass.total_kg = 1e308;
+    s.mass.as_mut().unwrap().total_kg = 1e308;
     let e = refused(&s);
     assert_eq!(e.field, "mass.total_kg", "{e}");
     assert!(e.message.contains("far too large"), "{e}");
 
     let mut s = common::skyship_spec();
-    let j = &mut s.mass.inertia_kg_m2;
+    let j = &mut s.mass.as_mut().unwrap().inertia_kg_m2;
     (j.ixx, j.iyy, j.izz) = (1e308, 1e308, 1e308);
-    s.mass.inertia_about = airship_core::vehicle::InertiaPoint::Cv;
+    s.mass.as_mut().unwrap().inertia_about = airship_core::vehicle::InertiaPoint::Cv;
     let e = refused(&s);
     assert!(e.field.starts_with("mass.inertia_kg_m2"), "{e}");
 
     let mut s = common::skyship_spec();
-    s.mass.cg_m = [0.0, 1e300, 1e300];
+    s.mass.as_mut().unwrap().cg_m = [0.0, 1e300, 1e300];
     assert_eq!(refused(&s).field, "mass.cg_m");
 
     let mut s = common::skyship_spec();
@@ -94,7 +94,7 @@ fn item11_huge_mass_names_mass_field() {
     let mut s = common::skyship_spec();
     s.hull.length_m = 1e-200;
     s.hull.max_diameter_m = 1e-200;
-    s.mass.cg_m = [0.0; 3];
+    s.mass.as_mut().unwrap().cg_m = [0.0; 3];
     s.fins.clear();
     s.thrusters.clear();
     let e = refused(&s);

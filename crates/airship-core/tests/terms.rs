@@ -202,12 +202,12 @@ fn plate_pair(chord: f64, b_tip_to_tip: f64) -> Model {
     let mut s = common::ellipsoid_spec();
     s.hull.length_m = 100.0;
     s.hull.max_diameter_m = 4e-4;
-    s.mass.total_kg = 1.0;
-    s.mass.cg_m = [0.0, 0.0, 0.0];
-    s.mass.inertia_kg_m2.ixx = 1.0;
-    s.mass.inertia_kg_m2.iyy = 1.0;
-    s.mass.inertia_kg_m2.izz = 1.0;
-    s.mass.inertia_kg_m2.ixz = 0.0;
+    s.mass.as_mut().unwrap().total_kg = 1.0;
+    s.mass.as_mut().unwrap().cg_m = [0.0, 0.0, 0.0];
+    s.mass.as_mut().unwrap().inertia_kg_m2.ixx = 1.0;
+    s.mass.as_mut().unwrap().inertia_kg_m2.iyy = 1.0;
+    s.mass.as_mut().unwrap().inertia_kg_m2.izz = 1.0;
+    s.mass.as_mut().unwrap().inertia_kg_m2.ixz = 0.0;
     s.thrusters.clear();
     s.fins = [0.0, 180.0]
         .iter()
@@ -710,7 +710,7 @@ fn flap_centre_of_pressure_and_drag_factor() {
 fn neutral_skyship() -> Model {
     let mut s = common::skyship_spec();
     let v = Model::new(&s).unwrap().hull().volume_m3;
-    s.mass.total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).unwrap()
 }
 
@@ -943,7 +943,7 @@ fn mirrored_spec(s: &airship_core::VehicleSpec) -> airship_core::VehicleSpec {
         let tan_le_m = -tan_le + (f.root_chord_m - f.tip_chord_m) / f.span_m;
         f.le_sweep_deg = tan_le_m.atan().to_degrees();
     }
-    m.mass.cg_m[0] = -m.mass.cg_m[0];
+    m.mass.as_mut().unwrap().cg_m[0] = -m.mass.as_mut().unwrap().cg_m[0];
     m.thrusters.clear();
     m
 }
@@ -1224,11 +1224,11 @@ fn k44_and_the_roll_added_inertia_of_flat_fins() {
         let mut s = common::ellipsoid_spec();
         s.hull.length_m = 100.0;
         s.hull.max_diameter_m = 4e-4;
-        s.mass.total_kg = 1.0;
-        s.mass.cg_m = [0.0; 3];
-        s.mass.inertia_kg_m2.ixx = 1.0;
-        s.mass.inertia_kg_m2.iyy = 1.0;
-        s.mass.inertia_kg_m2.izz = 1.0;
+        s.mass.as_mut().unwrap().total_kg = 1.0;
+        s.mass.as_mut().unwrap().cg_m = [0.0; 3];
+        s.mass.as_mut().unwrap().inertia_kg_m2.ixx = 1.0;
+        s.mass.as_mut().unwrap().inertia_kg_m2.iyy = 1.0;
+        s.mass.as_mut().unwrap().inertia_kg_m2.izz = 1.0;
         s.thrusters.clear();
         s.fins = rolls
             .iter()

@@ -224,7 +224,7 @@ fn a_torque_free_axisymmetric_body_in_vacuum_precesses_at_the_closed_form_rate()
     let mut s = common::ellipsoid_spec();
     s.environment.air_density_kg_m3 = 0.0;
     s.environment.gravity_m_s2 = 0.0;
-    s.mass.cg_m = [0.0; 3];
+    s.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let m = Model::new(&s).unwrap();
     let (ixx, i) = (m.inertia_cv()[(0, 0)], m.inertia_cv()[(1, 1)]);
     assert_eq!(i, m.inertia_cv()[(2, 2)]);

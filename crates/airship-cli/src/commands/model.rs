@@ -29,6 +29,9 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
                     "tau": fl.tau, "k3d": fl.k3d, "cl_delta_per_rad": fl.cl_delta,
                     "max_deflection_deg": fl.max_deflection_rad.to_degrees(),
                     "center_of_pressure_m": fl.center_of_pressure_m.as_slice(),
+                    "center_of_pressure_from_nose_m": m.from_nose(&fl.center_of_pressure_m).as_slice(),
+                    "gains": {"elevator": fl.gains.elevator, "rudder": fl.gains.rudder, "aileron": fl.gains.aileron},
+                    "gains_derived": fl.gains_derived,
                 })),
             })
         })
@@ -36,13 +39,39 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
     let thrusters: Vec<Value> = m
         .thrusters()
         .iter()
-        .map(|t| json!({"name": t.name, "position_m": t.position_m.as_slice(), "max_thrust_n": t.max_thrust_n,
+        .map(|t| json!({"name": t.name, "position_m": t.position_m.as_slice(),
+            "position_from_nose_m": m.from_nose(&t.position_m).as_slice(), "max_thrust_n": t.max_thrust_n,
             "share": t.share, "vector_min_deg": t.vector_min_rad.to_degrees(), "vector_max_deg": t.vector_max_rad.to_degrees()}))
         .collect();
     let j = m.inertia_cv();
+    let jg = m.inertia_cg();
+    let rows = |a: &nalgebra::Matrix3<f64>| {
+        (0..3)
+            .map(|r| (0..3).map(|c| a[(r, c)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    let components: Vec<Value> = m
+        .mass_components()
+        .iter()
+        .map(|c| {
+            json!({
+                "name": c.name,
+                "mass_kg": c.mass_kg,
+                "fraction": c.mass_kg / m.mass_kg(),
+                "position_m": c.position_m.as_slice(),
+                "position_from_nose_m": m.from_nose(&c.position_m).as_slice(),
+                "inertia_own_cg_kg_m2": rows(&c.inertia_kg_m2),
+            })
+        })
+        .collect();
     let v = json!({
         "name": spec.name,
         "description": spec.description,
+        "frames": {
+            "datum": match spec.datum { airship_core::vehicle::Datum::Cv => "cv", airship_core::vehicle::Datum::Nose => "nose" },
+            "cv": "origin at the hull's centre of volume, x forward, y starboard, z down (the `_m` positions)",
+            "from_nose": "origin at the nose on the hull axis, x aft (station), y starboard, z up (the `_from_nose_m` positions)",
+        },
         "hull": {
             "length_m": m.hull().length_m,
             "max_diameter_m": m.hull().max_diameter_m,
@@ -56,7 +85,10 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         "mass": {
             "total_kg": m.mass_kg(),
             "cg_m": m.cg_m().as_slice(),
-            "inertia_about_cv_kg_m2": (0..3).map(|r| (0..3).map(|c| j[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            "cg_from_nose_m": m.from_nose(&m.cg_m()).as_slice(),
+            "inertia_about_cv_kg_m2": rows(j),
+            "inertia_about_cg_kg_m2": rows(&jg),
+            "components": components,
             "displaced_air_kg": m.displaced_air_kg(),
             "static_heaviness_kg": m.mass_kg() - m.displaced_air_kg(),
         },
@@ -88,6 +120,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             m.lamb().k_prime,
             m.crossflow().eta
         );
+        let p3 = |p: &nalgebra::Vector3<f64>| format!("[{:.3}, {:.3}, {:.3}]", p.x, p.y, p.z);
         s += &format!(
             "mass     {:.1} kg (displaced air {:.1} kg, heaviness {:+.1} kg), CG {:?} m\n",
             m.mass_kg(),
@@ -95,6 +128,20 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             m.mass_kg() - m.displaced_air_kg(),
             m.cg_m().as_slice()
         );
+        s += &format!(
+            "         CG from the nose {} m (station aft, y starboard, z up)\n",
+            p3(&m.from_nose(&m.cg_m()))
+        );
+        for c in m.mass_components() {
+            s += &format!(
+                "         {:16} {:10.1} kg ({:5.1} %), at {} m from the CV, {} m from the nose\n",
+                c.name,
+                c.mass_kg,
+                100.0 * c.mass_kg / m.mass_kg(),
+                p3(&c.position_m),
+                p3(&m.from_nose(&c.position_m))
+            );
+        }
         s += &format!(
             "         inertia about the CV (kg m^2):\n{}",
             matrix_text(j, "           ")
@@ -110,15 +157,24 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
                 f.aero.lift_slope_ratio,
                 f.flap
                     .as_ref()
-                    .map(|fl| format!(", flap tau {:.3} k3D {:.3}", fl.tau, fl.k3d))
+                    .map(|fl| format!(
+                        ", flap tau {:.3} k3D {:.3}, gains elevator {:+.4} rudder {:+.4} aileron {:+.4}{}",
+                        fl.tau,
+                        fl.k3d,
+                        fl.gains.elevator,
+                        fl.gains.rudder,
+                        fl.gains.aileron,
+                        if fl.gains_derived { " (derived)" } else { "" }
+                    ))
                     .unwrap_or_default()
             );
         }
         for t in m.thrusters() {
             s += &format!(
-                "thruster {:10} at {:?} m, max {:.0} N, share {}\n",
+                "thruster {:10} at {:?} m ({} m from the nose), max {:.0} N, share {}\n",
                 t.name,
                 t.position_m.as_slice(),
+                p3(&m.from_nose(&t.position_m)),
                 t.max_thrust_n,
                 t.share
             );

@@ -259,7 +259,7 @@ fn neutral(spec: &VehicleSpec) -> Result<Model, String> {
         .hull()
         .volume_m3;
     let mut s = spec.clone();
-    s.mass.total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
     Model::new(&s).map_err(|e| e.to_string())
 }
 
@@ -370,7 +370,7 @@ fn thin_plate_checks(ell: &VehicleSpec, template: Option<&FinSpec>, out: &mut Ve
         s.aerodynamics.fin_added_mass_efficiency = None;
         // The CG at the CV: the vehicle check refuses a CG outside the 1 cm hull, and the added
         // mass does not depend on it.
-        s.mass.cg_m = [0.0; 3];
+        s.mass.as_mut().unwrap().cg_m = [0.0; 3];
         let Some(template) = template else {
             out.push(c.error("-", "no fin to start from (the Skyship-500 has none)"));
             continue;
@@ -531,8 +531,8 @@ fn vacuum_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
     let mut s = sky.clone();
     s.environment.air_density_kg_m3 = 0.0;
     s.environment.gravity_m_s2 = 0.0;
-    s.mass.cg_m = [0.4, -0.2, 3.0];
-    s.mass.inertia_kg_m2.ixz = -20000.0;
+    s.mass.as_mut().unwrap().cg_m = [0.4, -0.2, 3.0];
+    s.mass.as_mut().unwrap().inertia_kg_m2.ixz = -20000.0;
     let m = match Model::new(&s) {
         Ok(m) => m,
         Err(e) => return out.push(c.error("0, 0, 0", e)),

@@ -32,6 +32,8 @@ pub struct FlapCoefficients {
 #[derive(Debug, Clone)]
 pub struct Flap {
     pub gains: SurfaceCommands,
+    /// Whether `gains` were derived from the fin layout (the file gave none).
+    pub gains_derived: bool,
     pub max_deflection_rad: f64,
     /// C_L_alpha tau k_3D (per rad), and its parts for reporting.
     pub cl_delta: f64,
@@ -65,6 +67,7 @@ impl Flap {
     ) -> Flap {
         Flap {
             gains,
+            gains_derived: false,
             max_deflection_rad,
             cl_delta,
             tau,

@@ -35,8 +35,8 @@ pub fn plus_tail_skyship() -> Model {
     ]) {
         f.roll_angle_deg = roll;
         let c = f.control.as_mut().expect("the Skyship's fins have flaps");
-        c.elevator_gain = elev;
-        c.rudder_gain = rud;
+        c.elevator_gain = Some(elev);
+        c.rudder_gain = Some(rud);
     }
     Model::new(&s).unwrap()
 }
