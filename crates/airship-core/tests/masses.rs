@@ -71,7 +71,7 @@ fn the_same_ship_by_mass_and_by_masses_gives_the_same_model() {
         m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
     };
     let (m_he, r_he) = (920.0, Vector3::zeros());
-    let (m_env, r_env) = (3000.0, Vector3::new(1.0, 0.0, 2.0));
+    let (m_env, r_env) = (1500.0, Vector3::new(1.0, 0.0, 5.0));
     let j_env = Matrix3::new(
         100000.0, 0.0, -5000.0, 0.0, 300000.0, 0.0, -5000.0, 0.0, 250000.0,
     );
@@ -320,7 +320,16 @@ fn bad_components_are_refused_naming_the_field() {
         "masses[1].inertia_kg_m2.ixx",
         "zero mass",
     );
-    expect_err(&edit(&|c| c.iter_mut().for_each(|c| c.mass_kg = 0.0)), "masses", "greater than zero");
+    expect_err(
+        &edit(&|c| {
+            c.iter_mut().for_each(|c| {
+                c.mass_kg = 0.0;
+                c.inertia_kg_m2 = None;
+            })
+        }),
+        "masses",
+        "greater than zero",
+    );
     // Huge masses: the sum overflows; named, no panic.
     expect_err(
         &edit(&|c| {
