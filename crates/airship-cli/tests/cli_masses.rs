@@ -74,7 +74,10 @@ fn vehicle_reports_components_both_frames_and_gains() {
     // Text: components and both frames.
     let (code, out, err, _d) = run(&with_masses(PARTS), &[]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("gondola") && out.contains("from the nose"), "{out}");
+    assert!(
+        out.contains("gondola") && out.contains("from the nose"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -84,14 +87,26 @@ fn nose_datum_and_derived_gains_in_the_report() {
     let (_, out, _, _d) = run(&with_masses(PARTS), &["--json"]);
     let a: serde_json::Value = serde_json::from_str(&out).unwrap();
     let st = a["hull"]["cv_from_nose_m"].as_f64().unwrap();
-    let nose = with_masses(&PARTS.replace(
-        "position_m = [5.0, 0.0, 6.0]",
-        &format!("position_m = [{}, 0.0, -6.0]", st - 5.0),
+    let nose = with_masses(
+        &PARTS
+            .replace(
+                "position_m = [5.0, 0.0, 6.0]",
+                &format!("position_m = [{}, 0.0, -6.0]", st - 5.0),
+            )
+            .replace(
+                "position_m = [0.0, 0.0, 0.0]",
+                &format!("position_m = [{st}, 0.0, 0.0]"),
+            ),
     )
-    .replace("position_m = [0.0, 0.0, 0.0]", &format!("position_m = [{st}, 0.0, 0.0]")))
     .replace("description =", "datum = \"nose\"\ndescription =")
-    .replace("position_m = [-2.0, 2.4, 6.4]", &format!("position_m = [{}, 2.4, -6.4]", st + 2.0))
-    .replace("position_m = [-2.0, -2.4, 6.4]", &format!("position_m = [{}, -2.4, -6.4]", st + 2.0))
+    .replace(
+        "position_m = [-2.0, 2.4, 6.4]",
+        &format!("position_m = [{}, 2.4, -6.4]", st + 2.0),
+    )
+    .replace(
+        "position_m = [-2.0, -2.4, 6.4]",
+        &format!("position_m = [{}, -2.4, -6.4]", st + 2.0),
+    )
     .replace(", elevator_gain = 0.5, rudder_gain = -0.5", "")
     .replace(", elevator_gain = 0.5, rudder_gain = 0.5", "")
     .replace(", elevator_gain = -0.5, rudder_gain = 0.5", "")
@@ -101,7 +116,10 @@ fn nose_datum_and_derived_gains_in_the_report() {
     let b: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(b["frames"]["datum"], "nose");
     for k in 0..3 {
-        let (x, y) = (a["mass"]["cg_m"][k].as_f64().unwrap(), b["mass"]["cg_m"][k].as_f64().unwrap());
+        let (x, y) = (
+            a["mass"]["cg_m"][k].as_f64().unwrap(),
+            b["mass"]["cg_m"][k].as_f64().unwrap(),
+        );
         assert!((x - y).abs() < 1e-12 * st, "cg {k}: {x} {y}");
         let (x, y) = (
             a["thrusters"][0]["position_m"][k].as_f64().unwrap(),
@@ -109,7 +127,12 @@ fn nose_datum_and_derived_gains_in_the_report() {
         );
         assert!((x - y).abs() < 1e-12 * st, "thruster {k}");
     }
-    for (i, want) in [(0, [1.0, -1.0]), (1, [1.0, 1.0]), (2, [-1.0, 1.0]), (3, [-1.0, -1.0])] {
+    for (i, want) in [
+        (0, [1.0, -1.0]),
+        (1, [1.0, 1.0]),
+        (2, [-1.0, 1.0]),
+        (3, [-1.0, -1.0]),
+    ] {
         let fl = &b["fins"][i]["flap"];
         assert_eq!(fl["gains_derived"], true);
         assert!((fl["gains"]["elevator"].as_f64().unwrap() - want[0]).abs() < 1e-12);
@@ -123,18 +146,35 @@ fn nose_datum_and_derived_gains_in_the_report() {
 #[test]
 fn bad_masses_name_file_field_and_line() {
     let text = with_masses(&PARTS.replace("mass_kg = 500.0", "mass_kg = -500.0"));
-    let line = text[..text.find("mass_kg = -500.0").unwrap()].matches('\n').count() + 1;
+    let line = text[..text.find("mass_kg = -500.0").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
     let (code, out, err, _d) = run(&text, &["--json"]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty());
-    assert!(err.contains("v.toml") && err.contains(&format!("line {line}:")), "{err}");
-    assert!(err.contains("masses[2].mass_kg") && err.contains("negative"), "{err}");
+    assert!(
+        err.contains("v.toml") && err.contains(&format!("line {line}:")),
+        "{err}"
+    );
+    assert!(
+        err.contains("masses[2].mass_kg") && err.contains("negative"),
+        "{err}"
+    );
     // An inertia field of the second component, located in its sub-table.
     let text = with_masses(&PARTS.replace("izz = 649699.0", "izz = 2649699.0"));
-    let line = text[..text.find("[masses.inertia_kg_m2]").unwrap()].matches('\n').count() + 1;
+    let line = text[..text.find("[masses.inertia_kg_m2]").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
     let (code, _, err, _d) = run(&text, &[]);
     assert_eq!(code, 2);
-    assert!(err.contains("masses[1].inertia_kg_m2") && err.contains(&format!("line {line}:")) && err.contains("triangle"), "{err}");
+    assert!(
+        err.contains("masses[1].inertia_kg_m2")
+            && err.contains(&format!("line {line}:"))
+            && err.contains("triangle"),
+        "{err}"
+    );
     // Both [mass] and [[masses]]: refused, naming both.
     let both = format!("{SKYSHIP}\n{PARTS}");
     let (code, _, err, _d) = run(&both, &[]);
@@ -143,14 +183,30 @@ fn bad_masses_name_file_field_and_line() {
     // Neither.
     let (code, _, err, _d) = run(&with_masses(""), &[]);
     assert_eq!(code, 2);
-    assert!(err.contains("`mass`") && err.contains("[[masses]]"), "{err}");
+    assert!(
+        err.contains("`mass`") && err.contains("[[masses]]"),
+        "{err}"
+    );
     // A component outside the hull's length, and a huge mass: named, no panic.
-    let far = with_masses(&PARTS.replace("position_m = [5.0, 0.0, 6.0]", "position_m = [40.0, 0.0, 6.0]"));
+    let far = with_masses(&PARTS.replace(
+        "position_m = [5.0, 0.0, 6.0]",
+        "position_m = [40.0, 0.0, 6.0]",
+    ));
     let (code, _, err, _d) = run(&far, &[]);
     assert_eq!(code, 2);
-    assert!(err.contains("masses[2].position_m[0]") && !err.contains("panicked"), "{err}");
-    let huge = with_masses(&PARTS.replace("mass_kg = 920.0", "mass_kg = 1.7e308").replace("mass_kg = 500.0", "mass_kg = 1.7e308"));
+    assert!(
+        err.contains("masses[2].position_m[0]") && !err.contains("panicked"),
+        "{err}"
+    );
+    let huge = with_masses(
+        &PARTS
+            .replace("mass_kg = 920.0", "mass_kg = 1.7e308")
+            .replace("mass_kg = 500.0", "mass_kg = 1.7e308"),
+    );
     let (code, _, err, _d) = run(&huge, &[]);
     assert_eq!(code, 2);
-    assert!(err.contains("masses[") && err.contains("far too large") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("masses[") && err.contains("far too large") && !err.contains("panicked"),
+        "{err}"
+    );
 }

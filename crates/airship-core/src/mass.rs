@@ -79,7 +79,13 @@ mod tests {
         let p = combine(&[pm(1.0, 2.0), pm(3.0, -2.0)]);
         assert_eq!(p.total_kg, 4.0);
         assert_eq!(p.cg_m, Vector3::new(-1.0, 0.0, 0.0));
-        assert_eq!(p.inertia_cg_kg_m2, Matrix3::from_diagonal(&Vector3::new(0.0, 12.0, 12.0)));
-        assert_eq!(p.inertia_cv_kg_m2, Matrix3::from_diagonal(&Vector3::new(0.0, 16.0, 16.0)));
+        assert_eq!(
+            p.inertia_cg_kg_m2,
+            Matrix3::from_diagonal(&Vector3::new(0.0, 12.0, 12.0))
+        );
+        assert_eq!(
+            p.inertia_cv_kg_m2,
+            Matrix3::from_diagonal(&Vector3::new(0.0, 16.0, 16.0))
+        );
     }
 }

@@ -58,7 +58,7 @@ fn solve(columns: &[Vector6<f64>], rows: &[usize], length_m: f64) -> Vec<f64> {
     let big = g.amax();
     // The achieved primary moment (in the target's sense) against the largest a unit gain vector
     // could give.
-    let achieved = -(&a.row(0) * &g)[0];
+    let achieved = -a.row(0).dot(&g.transpose());
     if !(big.is_finite() && big > 0.0 && achieved > 1e-9 * a.row(0).norm() * g.norm()) {
         return zero;
     }

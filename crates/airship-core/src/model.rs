@@ -5,13 +5,13 @@ use crate::environment::SteadyAir;
 use crate::factors::{self, EtaDCurve, LambFactors};
 use crate::fin::FinGeometry;
 use crate::hull::Hull;
+use crate::mass::{self as massprops, ComponentMass};
 use crate::terms::added_mass::{self, Blocks};
 use crate::terms::control_surface::{Flap, SurfaceCommands};
 use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
 use crate::terms::hull_viscous::CrossflowGeometry;
 use crate::terms::thrust::Thruster;
-use crate::mass::{self as massprops, ComponentMass};
 use crate::vehicle::{
     show, FinAddedMassCoupling, InertiaPoint, SpecError, ThrusterSpec, VehicleSpec,
 };
@@ -326,7 +326,11 @@ fn resolve_mass(spec: &VehicleSpec, hull: &Hull) -> Result<ResolvedMass, SpecErr
     let eig_min = (r.inertia_cg_kg_m2 / scale).symmetric_eigenvalues().min();
     if eig_min.is_nan() || eig_min <= 0.0 {
         return Err(spec_err(
-            if components { "masses" } else { "mass.inertia_kg_m2" },
+            if components {
+                "masses"
+            } else {
+                "mass.inertia_kg_m2"
+            },
             if components {
                 "the components' inertia about their CG is not positive definite (they all lie \
                  on one line and none has an inertia of its own: give the envelope's or the \
@@ -453,8 +457,7 @@ impl Model {
         let ae = &spec.aerodynamics;
 
         let mp = resolve_mass(spec, &hull)?;
-        let (m, cg, inertia_cv) =
-            (mp.total_kg, mp.cg_m, mp.inertia_cv_kg_m2);
+        let (m, cg, inertia_cv) = (mp.total_kg, mp.cg_m, mp.inertia_cv_kg_m2);
         let mut mass_matrix = Matrix6::zeros();
         mass_matrix
             .fixed_view_mut::<3, 3>(0, 0)

@@ -575,7 +575,7 @@ impl VehicleSpec {
 /// `[mass]`: finite, positive mass and moments, CG within the hull's enclosing cylinder (its
 /// station is checked by `Model::new`, which knows where the CV is), a possible inertia.
 fn validate_mass(m: &MassSpec, h: &HullSpec) -> Result<(), SpecError> {
-        positive("mass.total_kg", m.total_kg)?;
+    positive("mass.total_kg", m.total_kg)?;
     for (k, v) in m.cg_m.iter().enumerate() {
         finite(&format!("mass.cg_m[{k}]"), *v)?;
     }

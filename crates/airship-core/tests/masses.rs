@@ -67,9 +67,8 @@ fn the_same_ship_by_mass_and_by_masses_gives_the_same_model() {
     let whole = Model::new(&s_mass).unwrap();
     let (m, cg) = (6309.0, Vector3::new(0.0, 0.0, 5.18));
     let jg = whole.inertia_cg();
-    let steiner = |m: f64, d: Vector3<f64>| {
-        m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
-    };
+    let steiner =
+        |m: f64, d: Vector3<f64>| m * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
     let (m_he, r_he) = (920.0, Vector3::zeros());
     let (m_env, r_env) = (1500.0, Vector3::new(1.0, 0.0, 5.0));
     let j_env = Matrix3::new(
@@ -77,8 +76,12 @@ fn the_same_ship_by_mass_and_by_masses_gives_the_same_model() {
     );
     let m_g = m - m_he - m_env;
     let r_g = (cg * m - r_he * m_he - r_env * m_env) / m_g;
-    let j_g = jg - steiner(m_he, r_he - cg) - j_env - steiner(m_env, r_env - cg) - steiner(m_g, r_g - cg);
-    assert!(j_g.symmetric_eigenvalues().min() > 0.0, "fixture: a real gondola");
+    let j_g =
+        jg - steiner(m_he, r_he - cg) - j_env - steiner(m_env, r_env - cg) - steiner(m_g, r_g - cg);
+    assert!(
+        j_g.symmetric_eigenvalues().min() > 0.0,
+        "fixture: a real gondola"
+    );
     let parts = with_masses(vec![
         component("helium", m_he, [0.0; 3], None),
         component("envelope", m_env, r_env.into(), Some(inertia_spec(&j_env))),
@@ -119,8 +122,14 @@ fn two_point_masses_and_a_rod_of_point_masses_have_their_closed_forms() {
     };
     let p = combine(&[pm(2.0, [3.0, 0.0, 1.0]), pm(6.0, [-1.0, 0.0, 1.0])]);
     assert_eq!(p.cg_m, Vector3::new(0.0, 0.0, 1.0));
-    assert_eq!(p.inertia_cg_kg_m2, Matrix3::from_diagonal(&Vector3::new(0.0, 24.0, 24.0)));
-    assert_eq!(p.inertia_cv_kg_m2, Matrix3::from_diagonal(&Vector3::new(8.0, 32.0, 24.0)));
+    assert_eq!(
+        p.inertia_cg_kg_m2,
+        Matrix3::from_diagonal(&Vector3::new(0.0, 24.0, 24.0))
+    );
+    assert_eq!(
+        p.inertia_cv_kg_m2,
+        Matrix3::from_diagonal(&Vector3::new(8.0, 32.0, 24.0))
+    );
     // Collinear point masses alone have no inertia about their line: the Model refuses them,
     // naming the components.
     let e = Model::new(&with_masses(vec![
@@ -136,7 +145,14 @@ fn two_point_masses_and_a_rod_of_point_masses_have_their_closed_forms() {
     // rod; M L^2 / 12 as N grows), so I_yy = I_zz = 676,000 and I_xx = 275,201 about the CV,
     // which is also the CG.
     let mut comps: Vec<MassComponent> = (0..11)
-        .map(|k| component(&format!("rod{k}"), 100.0, [-20.0 + 4.0 * k as f64, 0.0, 0.0], None))
+        .map(|k| {
+            component(
+                &format!("rod{k}"),
+                100.0,
+                [-20.0 + 4.0 * k as f64, 0.0, 0.0],
+                None,
+            )
+        })
         .collect();
     comps.push(component(
         "body",
@@ -155,7 +171,11 @@ fn two_point_masses_and_a_rod_of_point_masses_have_their_closed_forms() {
     assert_eq!(rod.mass_kg(), 6309.0);
     assert!(rod.cg_m().norm() < 1e-12);
     let want = Matrix3::from_diagonal(&Vector3::new(275201.0, 676000.0, 676000.0));
-    assert!((rod.inertia_cv() - want).amax() <= 1e-12 * 676000.0, "{}", rod.inertia_cv());
+    assert!(
+        (rod.inertia_cv() - want).amax() <= 1e-12 * 676000.0,
+        "{}",
+        rod.inertia_cv()
+    );
 }
 
 #[test]
@@ -179,9 +199,21 @@ fn a_mass_fore_below_has_a_positive_ixz_and_aft_below_a_negative_one() {
             }),
         )
     };
-    let fore = Model::new(&with_masses(vec![body(), component("gondola", 500.0, [5.0, 0.0, 6.0], None)])).unwrap();
-    let aft = Model::new(&with_masses(vec![body(), component("gondola", 500.0, [-5.0, 0.0, 6.0], None)])).unwrap();
-    assert!(close(fore.inertia_cv()[(0, 2)], -15000.0, 15000.0), "{}", fore.inertia_cv()[(0, 2)]);
+    let fore = Model::new(&with_masses(vec![
+        body(),
+        component("gondola", 500.0, [5.0, 0.0, 6.0], None),
+    ]))
+    .unwrap();
+    let aft = Model::new(&with_masses(vec![
+        body(),
+        component("gondola", 500.0, [-5.0, 0.0, 6.0], None),
+    ]))
+    .unwrap();
+    assert!(
+        close(fore.inertia_cv()[(0, 2)], -15000.0, 15000.0),
+        "{}",
+        fore.inertia_cv()[(0, 2)]
+    );
     assert!(close(aft.inertia_cv()[(0, 2)], 15000.0, 15000.0));
     // About the CG the reduced mass 5809 x 500 / 6309 at (+-5, 6) m from the body.
     let mu = 5809.0 * 500.0 / 6309.0;
@@ -238,7 +270,9 @@ fn a_vehicle_in_the_nose_datum_equals_the_same_vehicle_in_the_cv_datum() {
     };
     let (ta, tb) = (a.terms(&s, &u).thrust, b.terms(&s, &u).thrust);
     assert!(ta.moment.norm() > 1000.0, "the thrusters have a moment arm");
-    assert!((ta.force - tb.force).norm() + (ta.moment - tb.moment).norm() <= 1e-12 * ta.moment.norm());
+    assert!(
+        (ta.force - tb.force).norm() + (ta.moment - tb.moment).norm() <= 1e-12 * ta.moment.norm()
+    );
     for (x, y) in a.thrusters().iter().zip(b.thrusters()) {
         assert!((x.position_m - y.position_m).norm() <= 1e-12 * st);
     }
@@ -254,13 +288,23 @@ fn a_vehicle_in_the_nose_datum_equals_the_same_vehicle_in_the_cv_datum() {
     let body = |p: [f64; 3]| component("body", 5809.0, p, Some(inertia_spec(&a.inertia_cg())));
     let mc = with_masses(vec![
         body([0.0, 0.0, 4.0]),
-        component("gondola", 500.0, [5.0, 0.5, 6.0], Some(gondola_inertia(100.0, -50.0))),
+        component(
+            "gondola",
+            500.0,
+            [5.0, 0.5, 6.0],
+            Some(gondola_inertia(100.0, -50.0)),
+        ),
     ]);
     let mut mn = mc.clone();
     mn.datum = Datum::Nose;
     mn.masses = vec![
         body(to_nose([0.0, 0.0, 4.0])),
-        component("gondola", 500.0, to_nose([5.0, 0.5, 6.0]), Some(gondola_inertia(-100.0, 50.0))),
+        component(
+            "gondola",
+            500.0,
+            to_nose([5.0, 0.5, 6.0]),
+            Some(gondola_inertia(-100.0, 50.0)),
+        ),
     ];
     // The body's own tensor has products too: flip them for the nose axes.
     mn.masses[0].inertia_kg_m2.as_mut().unwrap().ixy *= -1.0;
@@ -273,7 +317,10 @@ fn a_vehicle_in_the_nose_datum_equals_the_same_vehicle_in_the_cv_datum() {
     let (gc, gd) = (&c.mass_components()[1], &d.mass_components()[1]);
     assert!((gc.position_m - gd.position_m).norm() <= 1e-12 * st);
     assert!((gc.inertia_kg_m2 - gd.inertia_kg_m2).amax() == 0.0);
-    assert!((c.from_nose(&gc.position_m) - Vector3::from(to_nose([5.0, 0.5, 6.0]))).norm() <= 1e-12 * st);
+    assert!(
+        (c.from_nose(&gc.position_m) - Vector3::from(to_nose([5.0, 0.5, 6.0]))).norm()
+            <= 1e-12 * st
+    );
 }
 
 fn expect_err(spec: &VehicleSpec, field: &str, words: &str) {
@@ -286,7 +333,19 @@ fn expect_err(spec: &VehicleSpec, field: &str, words: &str) {
 fn bad_components_are_refused_naming_the_field() {
     let good = || {
         vec![
-            component("body", 5809.0, [0.0; 3], Some(InertiaSpec { ixx: 3e5, iyy: 8e5, izz: 6e5, ixy: 0.0, ixz: 0.0, iyz: 0.0 })),
+            component(
+                "body",
+                5809.0,
+                [0.0; 3],
+                Some(InertiaSpec {
+                    ixx: 3e5,
+                    iyy: 8e5,
+                    izz: 6e5,
+                    ixy: 0.0,
+                    ixz: 0.0,
+                    iyz: 0.0,
+                }),
+            ),
             component("gondola", 500.0, [0.0, 0.0, 6.0], None),
         ]
     };
@@ -301,15 +360,51 @@ fn bad_components_are_refused_naming_the_field() {
         f(&mut c);
         with_masses(c)
     };
-    expect_err(&edit(&|c| c[1].mass_kg = f64::NAN), "masses[1].mass_kg", "finite");
-    expect_err(&edit(&|c| c[1].mass_kg = -1.0), "masses[1].mass_kg", "negative");
-    expect_err(&edit(&|c| c[1].position_m[2] = f64::INFINITY), "masses[1].position_m[2]", "finite");
-    expect_err(&edit(&|c| c[1].position_m[2] = 7.5), "masses[1].position_m", "outside the cylinder");
-    expect_err(&edit(&|c| c[1].position_m[0] = 40.0), "masses[1].position_m[0]", "outside the hull");
-    expect_err(&edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().izz = 2e6), "masses[0].inertia_kg_m2", "triangle");
-    expect_err(&edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().ixz = 5e5), "masses[0].inertia_kg_m2", "semi-definite");
-    expect_err(&edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().ixx = -1.0), "masses[0].inertia_kg_m2.ixx", "negative");
-    expect_err(&edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().iyz = f64::NAN), "masses[0].inertia_kg_m2.iyz", "finite");
+    expect_err(
+        &edit(&|c| c[1].mass_kg = f64::NAN),
+        "masses[1].mass_kg",
+        "finite",
+    );
+    expect_err(
+        &edit(&|c| c[1].mass_kg = -1.0),
+        "masses[1].mass_kg",
+        "negative",
+    );
+    expect_err(
+        &edit(&|c| c[1].position_m[2] = f64::INFINITY),
+        "masses[1].position_m[2]",
+        "finite",
+    );
+    expect_err(
+        &edit(&|c| c[1].position_m[2] = 7.5),
+        "masses[1].position_m",
+        "outside the cylinder",
+    );
+    expect_err(
+        &edit(&|c| c[1].position_m[0] = 40.0),
+        "masses[1].position_m[0]",
+        "outside the hull",
+    );
+    expect_err(
+        &edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().izz = 2e6),
+        "masses[0].inertia_kg_m2",
+        "triangle",
+    );
+    expect_err(
+        &edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().ixz = 5e5),
+        "masses[0].inertia_kg_m2",
+        "semi-definite",
+    );
+    expect_err(
+        &edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().ixx = -1.0),
+        "masses[0].inertia_kg_m2.ixx",
+        "negative",
+    );
+    expect_err(
+        &edit(&|c| c[0].inertia_kg_m2.as_mut().unwrap().iyz = f64::NAN),
+        "masses[0].inertia_kg_m2.iyz",
+        "finite",
+    );
     // A zero mass is allowed (an empty ballonet), with no inertia of its own.
     assert!(Model::new(&edit(&|c| c[1].mass_kg = 0.0)).is_ok());
     expect_err(

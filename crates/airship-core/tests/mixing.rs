@@ -67,11 +67,17 @@ fn assert_pure(m: &Model, what: &str) {
     let l = 20.0; // hull length: forces compared with moments / L
     assert!(e.moment.y < 0.0, "{what}: elevator pitches nose down");
     let se = e.moment.y.abs();
-    assert!(e.force.y.abs() * l + e.moment.x.abs() + e.moment.z.abs() <= 1e-12 * se, "{what}: elevator {e:?}");
+    assert!(
+        e.force.y.abs() * l + e.moment.x.abs() + e.moment.z.abs() <= 1e-12 * se,
+        "{what}: elevator {e:?}"
+    );
     assert!(e.force.z < 0.0, "{what}: aft fins push the tail up");
     assert!(r.moment.z < 0.0, "{what}: rudder yaws nose left");
     let sr = r.moment.z.abs();
-    assert!(r.force.z.abs() * l + r.moment.x.abs() + r.moment.y.abs() <= 1e-12 * sr, "{what}: rudder {r:?}");
+    assert!(
+        r.force.z.abs() * l + r.moment.x.abs() + r.moment.y.abs() <= 1e-12 * sr,
+        "{what}: rudder {r:?}"
+    );
     assert!(r.force.y > 0.0, "{what}: the tail goes to starboard");
     assert!(a.moment.x < 0.0, "{what}: aileron rolls to port");
     let sa = a.moment.x.abs();
@@ -94,7 +100,10 @@ fn assert_pure(m: &Model, what: &str) {
                 [g.elevator, g.rudder, g.aileron][k].abs()
             })
             .fold(0.0, f64::max);
-        assert!((big - 1.0).abs() < 1e-15, "{what}: channel {k} normalised to 1, got {big}");
+        assert!(
+            (big - 1.0).abs() < 1e-15,
+            "{what}: channel {k} normalised to 1, got {big}"
+        );
     }
 }
 
@@ -109,7 +118,9 @@ fn gains(m: &Model) -> Vec<[f64; 3]> {
 }
 
 fn near(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x.iter().zip(y).all(|(p, q)| (p - q).abs() < 1e-12))
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| x.iter().zip(y).all(|(p, q)| (p - q).abs() < 1e-12))
 }
 
 #[test]
@@ -119,7 +130,12 @@ fn plus_tail_derives_the_plus_mixing() {
     // and aileron +1 on all four (each flap's force along its normal gives -s F_n of rolling moment).
     let m = tail(&[0.0, 90.0, 180.0, 270.0]);
     assert_pure(&m, "+ tail");
-    let want = [[0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [0.0, -1.0, 1.0], [-1.0, 0.0, 1.0]];
+    let want = [
+        [0.0, 1.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [0.0, -1.0, 1.0],
+        [-1.0, 0.0, 1.0],
+    ];
     assert!(near(&gains(&m), &want), "{:?}", gains(&m));
 }
 
@@ -172,7 +188,10 @@ fn explicit_gains_override_and_an_impossible_channel_gets_zero_gains() {
     let m = Model::new(&s).unwrap();
     let f0 = m.fins()[0].flap.as_ref().unwrap();
     assert!(!f0.gains_derived);
-    assert_eq!((f0.gains.elevator, f0.gains.rudder, f0.gains.aileron), (0.0, 0.7, 0.0));
+    assert_eq!(
+        (f0.gains.elevator, f0.gains.rudder, f0.gains.aileron),
+        (0.0, 0.7, 0.0)
+    );
     // The other flap is derived on its own: a single upper fin can yaw and roll but not pitch
     // (its force is horizontal): elevator gain 0; rudder -1 (force to port at the upper fin... its
     // normal points to port, so a positive deflection pushes the tail to port: nose right; the
@@ -183,5 +202,9 @@ fn explicit_gains_override_and_an_impossible_channel_gets_zero_gains() {
     assert_eq!(f1.gains.rudder, -1.0);
     // A vertical pair (lower and upper), both derived: no elevator; rudder +1 / -1.
     let v = tail(&[0.0, 180.0]);
-    assert!(near(&gains(&v), &[[0.0, 1.0, 1.0], [0.0, -1.0, 1.0]]), "{:?}", gains(&v));
+    assert!(
+        near(&gains(&v), &[[0.0, 1.0, 1.0], [0.0, -1.0, 1.0]]),
+        "{:?}",
+        gains(&v)
+    );
 }
