@@ -192,7 +192,8 @@ pub enum InertiaPoint {
 pub struct MassSpec {
     /// Total mass including the lifting gas, ballonet air, gondola, fins, everything that moves.
     pub total_kg: f64,
-    /// CG position in the body frame (m from the CV: x forward, y starboard, z down).
+    /// CG position in the file's datum (default the body frame: m from the CV, x forward,
+    /// y starboard, z down).
     pub cg_m: [f64; 3],
     /// Inertia tensor components (kg m^2), products with the positive-integral convention
     /// (I_xz = int x z dm, J = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]).
@@ -219,7 +220,7 @@ pub struct InertiaSpec {
 #[serde(deny_unknown_fields)]
 pub struct ThrusterSpec {
     pub name: String,
-    /// Position in the body frame (m from the CV).
+    /// Position in the file's datum (default the body frame, m from the CV).
     pub position_m: [f64; 3],
     pub max_thrust_n: f64,
     /// Fraction of the `thrust` command this thruster delivers (the shares usually sum to 1).

@@ -192,10 +192,10 @@ fn explicit_gains_override_and_an_impossible_channel_gets_zero_gains() {
         (f0.gains.elevator, f0.gains.rudder, f0.gains.aileron),
         (0.0, 0.7, 0.0)
     );
-    // The other flap is derived on its own: a single upper fin can yaw and roll but not pitch
-    // (its force is horizontal): elevator gain 0; rudder -1 (force to port at the upper fin... its
-    // normal points to port, so a positive deflection pushes the tail to port: nose right; the
-    // rudder takes -1); the aileron cannot be pure (yaw comes with it): the least-squares answer.
+    // The other flap is derived on its own. A single upper fin's force is horizontal, so it
+    // cannot pitch: elevator gain 0. Its normal points to port, so a positive deflection pushes
+    // the tail to port (nose right): the rudder takes -1 (its rolling moment cannot be removed by
+    // one flap: the least-squares answer, normalised).
     let f1 = m.fins()[1].flap.as_ref().unwrap();
     assert!(f1.gains_derived);
     assert_eq!(f1.gains.elevator, 0.0);
