@@ -24,6 +24,7 @@ fn fin(roll: f64) -> FinSpec {
             elevator_gain: None,
             rudder_gain: None,
             aileron_gain: None,
+            span_fraction: 1.0,
         }),
     }
 }
