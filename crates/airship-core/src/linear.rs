@@ -316,6 +316,9 @@ pub fn linearize(m: &Model, trim: &TrimResult, relative_step: f64) -> LinearMode
     }
 }
 
+/// An eigenvalue and a unit eigenvector.
+pub type EigenPair = (Complex<f64>, DVector<Complex<f64>>);
+
 /// An eigenvalue with an orthonormal basis of its eigenspace.
 pub type EigenBasis = (Complex<f64>, Vec<DVector<Complex<f64>>>);
 
@@ -362,7 +365,7 @@ pub fn eigen_bases(a: &DMatrix<f64>) -> Result<Vec<EigenBasis>, LinearError> {
 }
 
 /// Eigenvalues and unit eigenvectors (the first basis vector of each eigenspace).
-pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<(Complex<f64>, DVector<Complex<f64>>)>, LinearError> {
+pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<EigenPair>, LinearError> {
     Ok(eigen_bases(a)?
         .into_iter()
         .map(|(l, mut b)| (l, b.swap_remove(0)))
@@ -403,9 +406,8 @@ pub fn bode(
     if out >= STATES.len() {
         return Err(LinearError::NoSuchOutput { index: out });
     }
-    let dyn_of = |m: &dyn Fn(usize, usize) -> f64, r, c| DMatrix::from_fn(r, c, |i, j| m(i, j));
-    finite(&dyn_of(&|i, j| lm.a[(i, j)], 8, 8))?;
-    finite(&dyn_of(&|i, j| lm.b[(i, j)], 8, 5))?;
+    finite(&DMatrix::from_fn(8, 8, |i, j| lm.a[(i, j)]))?;
+    finite(&DMatrix::from_fn(8, 5, |i, j| lm.b[(i, j)]))?;
     let a = lm.a.map(|v| Complex::new(v, 0.0));
     let b = lm.b.column(inp).map(|v| Complex::new(v, 0.0));
     let c = lm.c.row(out).map(|v| Complex::new(v, 0.0));
