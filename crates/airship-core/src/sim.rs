@@ -1118,8 +1118,14 @@ fn dopri5(
     let mut k = [StateVector::zeros(); 7];
     k[0] = ev.deriv(t, x);
     stats.derivative_evaluations += 1;
-    while t < duration - 1e-12 {
-        h = h.min(duration - t).min(max_step);
+    while t < duration {
+        // A step that would leave a sliver of the run (rounding of the accumulated time) is
+        // stretched to end exactly at the duration, instead of a last step of 1e-11 s.
+        let remaining = duration - t;
+        h = h.min(max_step);
+        if h >= remaining || remaining - h <= 1e-9 * remaining {
+            h = remaining;
+        }
         if h < 1e-10 {
             return Err(SimError {
                 time_s: t,
@@ -1130,7 +1136,7 @@ fn dopri5(
         // error control chose is kept for the next step), and every stage of it sees the inputs
         // that held before the breakpoint: the integrand is smooth over each step.
         let mut step = h;
-        let mut end = t + h;
+        let mut end = if h == remaining { duration } else { t + h };
         let breakpoint = ev
             .ctl
             .next_breakpoint(t)

@@ -155,3 +155,29 @@ fn bode_and_jacobian_indexed_past_their_arguments() {
     let g = |x: &[f64]| vec![0.0; if x[0] > 1.0 { 2 } else { 1 }];
     assert!(linear::jacobian(g, &[1.0], &[1e-3], &[f64::NEG_INFINITY]).is_err());
 }
+
+#[test]
+fn adaptive_run_ended_with_a_step_below_1e_10_s() {
+    // `airship simulate --integrator adaptive` on the default scenario (largest step 0.01 s over
+    // 60 s) accumulated t to within 1e-11 s of the end and then refused the remaining sliver as
+    // "adaptive step size fell below 1e-10 s". The last step now stretches to end exactly there.
+    let m = common::skyship();
+    let tr = airship_core::trim::trim(&m, &airship_core::trim::TrimRequest::level(&m, 12.861))
+        .expect("trims at 25 kt");
+    let plan = InputPlan {
+        base: tr.inputs,
+        ..InputPlan::default()
+    };
+    let adaptive = airship_core::sim::Integrator::Adaptive {
+        rtol: 1e-6,
+        atol: 1e-6,
+        max_step_s: 0.01,
+    };
+    let mut last_t = 0.0;
+    airship_core::sim::simulate(&m, &tr.state, &plan, adaptive, 60.0, |t, _, _| {
+        last_t = t;
+        true
+    })
+    .expect("the run reaches its end");
+    assert_eq!(last_t, 60.0);
+}
