@@ -34,6 +34,7 @@ use std::f64::consts::PI;
 /// PI hold of the airspeed on thrust.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedPi {
+    /// Airspeed to hold (m/s).
     pub target_m_s: f64,
     /// N of thrust per m/s of speed error (≥ 0).
     pub gain_n_per_m_s: f64,
@@ -44,6 +45,7 @@ pub struct SpeedPi {
 /// PI hold of the altitude (h = -down) on the elevator, with pitch and pitch-rate feedback.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AltitudeHold {
+    /// Altitude to hold (m, up from the NED origin: minus down).
     pub target_m: f64,
     /// Nose-up elevator (rad) per m below the target.
     pub gain_rad_per_m: f64,
@@ -119,6 +121,7 @@ pub struct Autopilot {
 }
 
 impl Autopilot {
+    /// The plan with the holds added (each `None` is not flown).
     pub fn new(
         mut plan: InputPlan,
         speed: Option<SpeedPi>,
@@ -140,6 +143,7 @@ impl Autopilot {
         }
     }
 
+    /// The plan the holds act on.
     pub fn plan(&self) -> &InputPlan {
         &self.plan
     }

@@ -28,6 +28,7 @@ use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+/// The vehicle's state, owned by the caller: velocity, rates, attitude and position of the CV.
 pub struct State {
     /// Inertial velocity of the CV in body axes (u, v, w), m/s.
     pub velocity_m_s: Vector3<f64>,
@@ -55,6 +56,7 @@ impl State {
         self.attitude.euler_angles()
     }
 
+    /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.velocity_m_s.iter().all(|v| v.is_finite())
             && self.omega_rad_s.iter().all(|v| v.is_finite())
@@ -66,10 +68,13 @@ impl State {
 /// Time derivative of a [`State`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateDot {
+    /// d/dt of the body velocity (u, v, w), m/s^2.
     pub velocity: Vector3<f64>,
+    /// d/dt of the body rates (p, q, r), rad/s^2.
     pub omega: Vector3<f64>,
     /// dq/dt of the attitude quaternion.
     pub attitude: Quaternion<f64>,
+    /// d/dt of the NED position: the velocity in NED (m/s).
     pub position: Vector3<f64>,
 }
 
@@ -82,6 +87,7 @@ pub struct Inputs {
     pub rudder_rad: f64,
     /// Aileron (differential flap) command, for vehicles whose flaps mix it.
     pub aileron_rad: f64,
+    /// Total thrust command (N), split by the thrusters' shares.
     pub thrust_n: f64,
     /// Thrust vectoring angle, positive tilting thrust upwards.
     pub vectoring_rad: f64,
@@ -91,6 +97,7 @@ pub struct Inputs {
 }
 
 impl Inputs {
+    /// The commands the flaps mix.
     pub fn surfaces(&self) -> SurfaceCommands {
         SurfaceCommands {
             elevator: self.elevator_rad,
@@ -103,18 +110,31 @@ impl Inputs {
 /// Every term's force and moment, by name (body axes, about the CV).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Terms {
+    /// Weight at the CG (Eq. 3).
     pub gravity: Wrench,
+    /// Buoyancy of the displaced air at the CV (Eq. 4), and the pressure gradient of accelerating air.
     pub buoyancy: Wrench,
+    /// Rigid-body inertial terms (Eq. 3).
     pub inertial: Wrench,
+    /// Added-mass velocity coupling, the Munk moment included (Eq. 6).
     pub added_mass_coupling: Wrench,
+    /// The added-mass terms of a wind: rotation through a steady wind, accelerating air.
     pub added_mass_wind: Wrench,
+    /// Viscous crossflow on the hull (Eqs. 11-15).
     pub hull_viscous: Wrench,
+    /// Fin normal forces (Eqs. 16-20).
     pub fin_normal: Wrench,
+    /// The fins' induced force on the hull (Eqs. 21-22).
     pub fin_downwash_on_hull: Wrench,
+    /// Axial drag of the hull (Eq. 23).
     pub axial_drag_hull: Wrench,
+    /// Axial drag of the fins (Eq. 23).
     pub axial_drag_fins: Wrench,
+    /// Flap forces (Eqs. 24-27).
     pub control_surfaces: Wrench,
+    /// Thrust of every thruster.
     pub thrust: Wrench,
+    /// The explicitly named external force (a trim aid).
     pub external: Wrench,
     /// The extra drag bodies (`[[drag_bodies]]`), all together.
     pub body_drag: Wrench,
@@ -143,6 +163,7 @@ impl Terms {
         .into_iter()
     }
 
+    /// The sum of every term.
     pub fn total(&self) -> Wrench {
         let t = self.gravity
             + self.buoyancy
@@ -171,19 +192,33 @@ impl Terms {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Term {
+    /// [`Terms::gravity`]
     Gravity,
+    /// [`Terms::buoyancy`]
     Buoyancy,
+    /// [`Terms::inertial`]
     Inertial,
+    /// [`Terms::added_mass_coupling`]
     AddedMassCoupling,
+    /// [`Terms::added_mass_wind`]
     AddedMassWind,
+    /// [`Terms::hull_viscous`]
     HullViscous,
+    /// [`Terms::fin_normal`]
     FinNormal,
+    /// [`Terms::fin_downwash_on_hull`]
     FinDownwashOnHull,
+    /// [`Terms::axial_drag_hull`]
     AxialDragHull,
+    /// [`Terms::axial_drag_fins`]
     AxialDragFins,
+    /// [`Terms::control_surfaces`]
     ControlSurfaces,
+    /// [`Terms::thrust`]
     Thrust,
+    /// [`Terms::external`]
     External,
+    /// [`Terms::body_drag`]
     BodyDrag,
 }
 
@@ -192,6 +227,7 @@ pub trait TermSink {
     /// Whether the sink keeps the terms apart; one that does not lets the evaluation merge terms
     /// that share a factor.
     const ITEMISED: bool = true;
+    /// Take one term's wrench.
     fn add(&mut self, term: Term, w: Wrench);
 }
 
@@ -686,6 +722,7 @@ pub struct ControlCache {
 }
 
 impl ControlCache {
+    /// An empty cache for a model.
     pub fn new(m: &Model) -> ControlCache {
         ControlCache {
             model_id: m.id,

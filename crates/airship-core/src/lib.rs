@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! Airship flight dynamics after Li & Nahon, "Modeling and Simulation of Airship Dynamics",
 //! J. Guidance, Control, and Dynamics 30(6), 2007.
 //!

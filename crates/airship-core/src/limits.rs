@@ -13,18 +13,23 @@ use crate::trim::{self, TrimVar};
 /// actuator gives).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Saturation {
+    /// The elevator command exceeds the flaps' deflection limit.
     pub elevator: bool,
+    /// The rudder command exceeds the flaps' deflection limit.
     pub rudder: bool,
+    /// The aileron command exceeds the flaps' deflection limit.
     pub aileron: bool,
     /// At least one flap is at its deflection limit (also from mixing several channels, e.g. full
     /// elevator plus full rudder on an X tail).
     pub flap: bool,
     /// At least one thruster is at 0 or at its maximum while the command asks for less or more.
     pub thrust: bool,
+    /// The vectoring command lies outside the shared thrusters' range.
     pub vectoring: bool,
 }
 
 impl Saturation {
+    /// Whether any channel is saturated.
     pub fn any(&self) -> bool {
         self.elevator || self.rudder || self.aileron || self.flap || self.thrust || self.vectoring
     }
@@ -57,6 +62,7 @@ impl Saturation {
             | (self.vectoring as u32) << 5
     }
 
+    /// The channels saturated in either.
     pub fn union(self, o: Saturation) -> Saturation {
         Saturation {
             elevator: self.elevator || o.elevator,

@@ -6,7 +6,9 @@ use nalgebra::{Matrix3, Vector3};
 /// One component, resolved to the body (CV) frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComponentMass {
+    /// The component's name in the file.
     pub name: String,
+    /// Its mass (kg, at least 0).
     pub mass_kg: f64,
     /// Its own CG, body frame (m from the CV).
     pub position_m: Vector3<f64>,
@@ -17,6 +19,7 @@ pub struct ComponentMass {
 /// The whole vehicle's mass properties.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MassProperties {
+    /// Total mass (kg), lifting gas and ballonet air included.
     pub total_kg: f64,
     /// CG, body frame (m from the CV).
     pub cg_m: Vector3<f64>,

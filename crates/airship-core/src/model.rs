@@ -21,8 +21,11 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 /// One fin with everything its terms need.
 #[derive(Debug, Clone)]
 pub struct FinModel {
+    /// Normal force and axial drag with the nose leading (Eqs. 16-20).
     pub aero: FinAero,
+    /// The fin's induced force on the hull (Eqs. 21-22).
     pub downwash: DownwashGeometry,
+    /// Its flap (Eqs. 24-27), if it has one.
     pub flap: Option<Flap>,
     /// Normal force plus induced hull force per unit of the fin's lift scale (they share it), for
     /// evaluations that only need the sum.
@@ -34,11 +37,16 @@ pub struct FinModel {
 /// A fin's normal-force and downwash terms for flow from the tail (docs/model.md, "Reverse flow").
 #[derive(Debug, Clone)]
 pub struct FinReverse {
+    /// Normal force and axial drag with the tail leading.
     pub aero: FinAero,
+    /// The induced force on the hull with the tail leading.
     pub downwash: DownwashGeometry,
+    /// Normal plus induced hull force per unit lift scale, with the tail leading.
     pub lift_unit: crate::terms::Wrench,
 }
 
+/// A resolved vehicle: built once from a [`VehicleSpec`] by [`Model::new`], read through its
+/// accessors, evaluated by [`Model::derivative`] and [`Model::terms`] (and their `_in` forms).
 #[derive(Debug, Clone)]
 pub struct Model {
     pub(crate) spec: VehicleSpec,
@@ -419,6 +427,8 @@ fn derive_mixing(spec: &VehicleSpec, fins: &mut [FinModel], length_m: f64) {
 }
 
 impl Model {
+    /// Validate a vehicle and precompute everything that depends only on its geometry, mass and
+    /// air; the error names the field responsible.
     pub fn new(spec: &VehicleSpec) -> Result<Model, SpecError> {
         spec.validate()?;
         let hull = Hull::new(
@@ -850,6 +860,7 @@ impl Model {
     pub fn reference_area_m2(&self) -> f64 {
         self.hull.volume_m3.powf(2.0 / 3.0)
     }
+    /// Reference length volume^(1/3) (m).
     pub fn reference_length_m(&self) -> f64 {
         self.hull.volume_m3.cbrt()
     }

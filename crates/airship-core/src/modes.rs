@@ -762,6 +762,7 @@ fn analyse(
 pub struct EquilibriumRoot {
     /// 1/s.
     pub eigenvalue: Complex<f64>,
+    /// Stable, neutral or unstable (within the neutral tolerance).
     pub stability: Stability,
     /// The block whose states carry most of the nondimensional eigenvector (the paper's
     /// Sec. VI.C scaling: velocities over u_e, rates over u_e / V^(1/3)); in a steady turn the

@@ -7,6 +7,7 @@ use crate::eom::{ControlCache, Inputs, State};
 use crate::model::Model;
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 
+/// The integrators' state vector, laid out as [`to_vector`] says.
 pub type StateVector = SVector<f64, 13>;
 
 /// [u v w p q r qw qx qy qz n e d]
@@ -40,10 +41,15 @@ pub fn from_vector(x: &StateVector) -> State {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Command {
+    /// Elevator (rad).
     Elevator,
+    /// Rudder (rad).
     Rudder,
+    /// Aileron (rad).
     Aileron,
+    /// Total thrust (N).
     Thrust,
+    /// Thrust vectoring (rad).
     Vectoring,
 }
 
@@ -65,33 +71,49 @@ impl Command {
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum Shape {
+    /// `value` from `start_s` on.
     Step {
+        /// When it steps (s).
         start_s: f64,
+        /// The step's size (the command's SI unit).
         value: f64,
     },
+    /// From 0 at `start_s` to `value` at `end_s`, held after.
     Ramp {
+        /// When it starts (s).
         start_s: f64,
+        /// When it reaches its value (s).
         end_s: f64,
+        /// The final value (the command's SI unit).
         value: f64,
     },
     /// +amplitude for `half_period_s`, then -amplitude for `half_period_s`, then 0.
     Doublet {
+        /// When it starts (s).
         start_s: f64,
+        /// Length of each half (s).
         half_period_s: f64,
+        /// Size of each half (the command's SI unit).
         amplitude: f64,
     },
     /// Linear-frequency chirp from f0 to f1 (Hz) between start and end.
     SineSweep {
+        /// When it starts (s).
         start_s: f64,
+        /// When it ends (s).
         end_s: f64,
+        /// Frequency at the start (Hz).
         f0_hz: f64,
+        /// Frequency at the end (Hz).
         f1_hz: f64,
+        /// Amplitude (the command's SI unit).
         amplitude: f64,
     },
 }
 
 impl Shape {
     #[inline]
+    /// The signal's value at time t (s).
     pub fn value(&self, t: f64) -> f64 {
         match *self {
             Shape::Step { start_s, value } => {
@@ -146,8 +168,11 @@ impl Shape {
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// A command driven by a shape, added to the trim value.
 pub struct Signal {
+    /// The command it drives.
     pub command: Command,
+    /// Its shape over time.
     pub shape: Shape,
 }
 
@@ -155,7 +180,9 @@ pub struct Signal {
 /// outside the time range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Schedule {
+    /// Row times (s), strictly increasing.
     pub time_s: Vec<f64>,
+    /// Each command with one value per row (its SI unit).
     pub columns: Vec<(Command, Vec<f64>)>,
 }
 
@@ -195,7 +222,9 @@ impl Schedule {
 /// rudder-step case (Sec. VI.B.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedHold {
+    /// Airspeed to hold (m/s).
     pub target_m_s: f64,
+    /// Thrust per m/s of airspeed error (N s/m).
     pub gain_n_per_m_s: f64,
 }
 
@@ -204,13 +233,17 @@ pub struct SpeedHold {
 pub struct InputPlan {
     /// The trim inputs (including any trim aid), held unless something adds to them.
     pub base: Inputs,
+    /// Signals added to the base.
     pub signals: Vec<Signal>,
+    /// A schedule added to the base.
     pub schedule: Option<Schedule>,
+    /// A proportional speed hold on thrust.
     pub speed_hold: Option<SpeedHold>,
 }
 
 impl InputPlan {
     #[inline]
+    /// The commands at time t (s) in state s.
     pub fn at(&self, m: &Model, t: f64, s: &State) -> Inputs {
         let mut u = self.base;
         for sig in &self.signals {
@@ -500,12 +533,18 @@ impl<'a, 'e> Evaluator<'a, 'e> {
 #[non_exhaustive]
 pub enum Integrator {
     /// Classical 4th-order Runge-Kutta with a fixed step (s).
-    Rk4 { step_s: f64 },
+    Rk4 {
+        /// The step (s).
+        step_s: f64,
+    },
     /// Dormand-Prince 5(4), error per step below atol + rtol |x| (RMS over the state), step at most
     /// `max_step_s`.
     Adaptive {
+        /// Relative tolerance.
         rtol: f64,
+        /// Absolute tolerance.
         atol: f64,
+        /// Largest step (s).
         max_step_s: f64,
     },
 }
@@ -554,6 +593,7 @@ impl Integrator {
         }
     }
 
+    /// Whether the step size adapts (Dormand-Prince).
     pub fn is_adaptive(&self) -> bool {
         matches!(self, Integrator::Adaptive { .. })
     }
@@ -567,14 +607,20 @@ impl Integrator {
 /// Simulation outcome.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SimStats {
+    /// Accepted steps.
     pub steps: usize,
+    /// Rejected steps (adaptive only).
     pub rejected: usize,
+    /// Evaluations of the state derivative.
     pub derivative_evaluations: usize,
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// Why a simulation could not start or stopped.
 pub struct SimError {
+    /// When (s).
     pub time_s: f64,
+    /// What went wrong.
     pub message: String,
 }
 

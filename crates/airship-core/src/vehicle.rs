@@ -10,16 +10,21 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// A vehicle file: hull, fins, mass, thrusters, aerodynamics and air (docs/vehicle-file.md).
 pub struct VehicleSpec {
+    /// Its name.
     pub name: String,
     #[serde(default)]
+    /// Free text.
     pub description: String,
     /// The frame of the positions `mass.cg_m`, `masses[].position_m` and `thrusters[].position_m`
     /// (and of the inertia products that go with them); default the CV frame.
     #[serde(default, skip_serializing_if = "Datum::is_cv")]
     pub datum: Datum,
+    /// The hull.
     pub hull: HullSpec,
     #[serde(default)]
+    /// The fins, any number.
     pub fins: Vec<FinSpec>,
     /// The whole vehicle's mass properties; give either this or `masses`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -29,20 +34,27 @@ pub struct VehicleSpec {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub masses: Vec<MassComponent>,
     #[serde(default)]
+    /// The thrusters, any number.
     pub thrusters: Vec<ThrusterSpec>,
+    /// Aerodynamic coefficients and options.
     pub aerodynamics: AeroSpec,
     /// Extra quadratic drag of bodies the hull and fin terms do not model (gondola, engine pods,
     /// landing gear), each at its own point.
     #[serde(default)]
     pub drag_bodies: Vec<DragBodySpec>,
+    /// The air and gravity.
     pub environment: EnvironmentSpec,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// The hull: length, largest diameter and profile.
 pub struct HullSpec {
+    /// Length (m).
     pub length_m: f64,
+    /// Largest diameter (m).
     pub max_diameter_m: f64,
+    /// Radius along the length.
     pub profile: ProfileSpec,
 }
 
@@ -56,20 +68,26 @@ pub enum ChordwiseSpec {
     /// A table of dDeltaCp/dalpha (per rad) at chord fractions x_over_c (0..1, increasing),
     /// linear between points (e.g. from a measured or CFD pressure distribution).
     Table {
+        /// Stations along the chord, 0 (leading edge) to 1.
         x_over_c: Vec<f64>,
+        /// Loading slope dC_p/dalpha at each (per rad).
         dcp_dalpha: Vec<f64>,
     },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// One fin (docs/vehicle-file.md, `[[fins]]`).
 pub struct FinSpec {
+    /// Its name.
     pub name: String,
     /// Roll position Phi_F (deg): the angle from the body's downward z axis to the fin's span,
     /// positive towards starboard: 0 = lower (ventral), 90 = starboard, 180 = upper, 270 = port.
     /// Within [-360, 360] (one turn either way; any angle has a name in that range).
     pub roll_angle_deg: f64,
+    /// Root chord (m).
     pub root_chord_m: f64,
+    /// Tip chord (m).
     pub tip_chord_m: f64,
     /// Exposed span from the root (on the hull surface) to the tip.
     pub span_m: f64,
@@ -81,12 +99,14 @@ pub struct FinSpec {
     /// Fin angle of attack at which the normal force stops growing (deg).
     pub stall_angle_deg: f64,
     #[serde(default)]
+    /// Chordwise loading (default a flat plate).
     pub chordwise: ChordwiseSpec,
     /// C_L_alpha/C_l_alpha of Eq. (17); if absent it is computed from the effective aspect ratio
     /// (see docs/model.md).
     #[serde(default)]
     pub lift_slope_ratio: Option<f64>,
     #[serde(default)]
+    /// Its flap, if it has one.
     pub control: Option<ControlSurfaceSpec>,
 }
 
@@ -111,8 +131,10 @@ pub struct ControlSurfaceSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elevator_gain: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Rudder gain (rad of flap per rad of rudder).
     pub rudder_gain: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Aileron gain (rad of flap per rad of aileron).
     pub aileron_gain: Option<f64>,
     /// Flapped fraction of the fin's exposed span, from the root outwards (0 < f <= 1, default 1
     /// = the whole span). Scales the flap's lift and drag by the flap-span factor K_b
@@ -143,6 +165,7 @@ pub enum Datum {
 }
 
 impl Datum {
+    /// Whether this is the CV datum (the body frame).
     pub fn is_cv(&self) -> bool {
         *self == Datum::Cv
     }
@@ -181,6 +204,7 @@ pub fn cv_to_nose(p: [f64; 3], cv_station_m: f64) -> [f64; 3] {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MassComponent {
+    /// Its name.
     pub name: String,
     /// At least 0 (an empty ballonet or tank may stay in the file as 0).
     pub mass_kg: f64,
@@ -193,6 +217,7 @@ pub struct MassComponent {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+/// The point an inertia tensor is given about.
 pub enum InertiaPoint {
     /// About the centre of gravity.
     Cg,
@@ -202,6 +227,7 @@ pub enum InertiaPoint {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// The whole vehicle's mass properties (`[mass]`).
 pub struct MassSpec {
     /// Total mass including the lifting gas, ballonet air, gondola, fins, everything that moves.
     pub total_kg: f64,
@@ -217,15 +243,22 @@ pub struct MassSpec {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// An inertia tensor's components (kg m^2), I_xy = int x y dm and so on.
 pub struct InertiaSpec {
+    /// I_xx.
     pub ixx: f64,
+    /// I_yy.
     pub iyy: f64,
+    /// I_zz.
     pub izz: f64,
     #[serde(default)]
+    /// I_xy.
     pub ixy: f64,
     #[serde(default)]
+    /// I_xz = int x z dm.
     pub ixz: f64,
     #[serde(default)]
+    /// I_yz.
     pub iyz: f64,
 }
 
@@ -280,7 +313,9 @@ pub struct ThrustTable {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// A thruster (`[[thrusters]]`).
 pub struct ThrusterSpec {
+    /// Its name.
     pub name: String,
     /// Position in the file's datum (default the body frame, m from the CV).
     pub position_m: [f64; 3],
@@ -298,6 +333,7 @@ pub struct ThrusterSpec {
     #[serde(default)]
     pub vector_min_deg: f64,
     #[serde(default)]
+    /// Largest vectoring angle (deg).
     pub vector_max_deg: f64,
     /// Which command sets the vectoring angle (default the shared vectoring command).
     #[serde(default)]
@@ -319,6 +355,7 @@ pub struct ThrusterSpec {
     #[serde(default)]
     pub fade_start_m_s: Option<f64>,
     #[serde(default)]
+    /// Airspeed (m/s) from which a faded thruster gives nothing.
     pub fade_end_m_s: Option<f64>,
 }
 
@@ -326,6 +363,7 @@ pub struct ThrusterSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DragBodySpec {
+    /// Its name.
     pub name: String,
     /// Where the drag acts (m, in the file's datum: from the CV by default).
     pub position_m: [f64; 3],
@@ -335,6 +373,7 @@ pub struct DragBodySpec {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// Aerodynamic coefficients and options (`[aerodynamics]`).
 pub struct AeroSpec {
     /// C_DH0 of Eq. (23), on `hull_drag_area_m2`.
     pub hull_axial_drag_coefficient: f64,
@@ -378,8 +417,11 @@ pub enum FinAddedMassCoupling {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// The air and gravity (`[environment]`).
 pub struct EnvironmentSpec {
+    /// Air density (kg/m^3).
     pub air_density_kg_m3: f64,
+    /// Gravitational acceleration (m/s^2).
     pub gravity_m_s2: f64,
     /// Steady wind, the velocity of the air in the NED frame (m/s) (blowing towards).
     #[serde(default)]
@@ -389,7 +431,9 @@ pub struct EnvironmentSpec {
 /// A problem with a vehicle description: the dotted path of the field and what is wrong.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpecError {
+    /// The field, as a dotted path (`fins[1].control.chord_ratio`).
     pub field: String,
+    /// What is wrong with it.
     pub message: String,
 }
 

@@ -11,14 +11,19 @@ use super::{AirMotion, Wrench};
 use crate::vehicle::DragBodySpec;
 use nalgebra::Vector3;
 
+/// A body whose quadratic drag the hull and fin terms leave out (gondola, engine pod).
 #[derive(Debug, Clone)]
 pub struct DragBody {
+    /// Its name in the file.
     pub name: String,
+    /// Where the drag acts (body frame, m from the CV).
     pub position_m: Vector3<f64>,
+    /// C_D S (m^2).
     pub cd_area_m2: f64,
 }
 
 impl DragBody {
+    /// A drag body from its file entry (position already in the body frame).
     pub fn new(s: &DragBodySpec) -> Self {
         DragBody {
             name: s.name.clone(),

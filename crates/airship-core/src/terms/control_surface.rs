@@ -13,8 +13,11 @@ use nalgebra::Vector3;
 /// Control commands that flaps mix (rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SurfaceCommands {
+    /// Elevator, positive trailing edge down (rad, or rad of flap per rad as a gain).
     pub elevator: f64,
+    /// Rudder, positive trailing edge left.
     pub rudder: f64,
+    /// Aileron (differential flap).
     pub aileron: f64,
 }
 
@@ -22,6 +25,7 @@ pub struct SurfaceCommands {
 /// commands do, so integrators keep it between evaluations at the same inputs.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlapCoefficients {
+    /// The flap's deflection after mixing and its limit (rad).
     pub delta_rad: f64,
     /// Delta C_L (Eq. 24).
     pub lift: f64,
@@ -29,20 +33,28 @@ pub struct FlapCoefficients {
     pub drag: f64,
 }
 
+/// A fin's plain flap (Eqs. 24-27): its mixing, limits and the geometry of its force.
 #[derive(Debug, Clone)]
 pub struct Flap {
+    /// Rad of flap per rad of each command.
     pub gains: SurfaceCommands,
     /// Whether `gains` were derived from the fin layout (the file gave none).
     pub gains_derived: bool,
+    /// Deflection limit (rad), either way.
     pub max_deflection_rad: f64,
     /// C_L_alpha tau k_3D (per rad), and its parts for reporting.
     pub cl_delta: f64,
+    /// Flap effectiveness tau (Eq. 25).
     pub tau: f64,
+    /// Three-dimensional correction k_3D of the flap's lift (Eq. 24).
     pub k3d: f64,
+    /// The eta_d curve of Fig. 10 at this flap's chord ratio.
     pub eta_d: EtaDCurve,
     /// 1.7 (c_f/c)^1.38 S_f/S_FA.
     pub cd_factor: f64,
+    /// The fin's area S_FA (m^2), the reference of the flap's coefficients.
     pub area_m2: f64,
+    /// The fin's unit normal, body axes: the direction of the flap's lift.
     pub normal: Vector3<f64>,
     /// Where the flap's lift acts (body frame).
     pub center_of_pressure_m: Vector3<f64>,
@@ -52,6 +64,7 @@ pub struct Flap {
 }
 
 impl Flap {
+    /// A flap from its gains, limit, lift slope and factors, area, normal and centre of pressure.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         gains: SurfaceCommands,

@@ -11,18 +11,28 @@ use crate::eom::Inputs;
 use crate::vehicle::{ThrustCommand, ThrusterSpec, VectorPlane, VectoringSource};
 use nalgebra::Vector3;
 
+/// A thruster resolved to the body frame.
 #[derive(Debug, Clone)]
 pub struct Thruster {
+    /// Its name in the file.
     pub name: String,
+    /// Where its force acts (body frame, m from the CV).
     pub position_m: Vector3<f64>,
+    /// Largest thrust (N).
     pub max_thrust_n: f64,
+    /// Its share of the thrust command.
     pub share: f64,
+    /// Vectoring range (rad).
     pub vector_min_rad: f64,
+    /// Vectoring range (rad).
     pub vector_max_rad: f64,
+    /// Which command drives it (thrust, or the rudder for a lateral thruster).
     pub command: ThrustCommand,
+    /// Which command sets its vectoring angle.
     pub vectoring: VectoringSource,
     /// rad of vectoring per rad of its command (1 for the shared command).
     pub vectoring_gain: f64,
+    /// The plane it swivels in (pitch or yaw).
     pub vector_plane: VectorPlane,
     /// (axial airspeed m/s, available fraction of `max_thrust_n`), linear, held at the ends.
     pub airspeed_table: Option<(Vec<f64>, Vec<f64>)>,
@@ -67,6 +77,7 @@ pub fn fade(start: f64, end: f64, v: f64) -> f64 {
 }
 
 impl Thruster {
+    /// A thruster from its file entry (positions already in the body frame).
     pub fn new(s: &ThrusterSpec) -> Self {
         Thruster {
             name: s.name.clone(),
