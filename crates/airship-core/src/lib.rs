@@ -8,6 +8,7 @@
 //! See docs/model.md for every term, its equation and sign convention.
 
 pub mod aero;
+pub mod atmosphere;
 pub mod autopilot;
 pub mod environment;
 pub mod eom;
