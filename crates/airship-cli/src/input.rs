@@ -111,97 +111,64 @@ fn segments(path: &str) -> Vec<(String, Option<usize>)> {
         .collect()
 }
 
-/// A table header's segments, with the element index of every array of tables it lies in: in TOML
-/// `[fins.control]` after the second `[[fins]]` belongs to `fins[1]`. `counts` holds how many
-/// elements each array (by its resolved name, e.g. `fins` or `fins[1].points`) has so far.
-fn header_segments(
-    name: &str,
-    array: bool,
-    counts: &mut std::collections::HashMap<String, usize>,
-) -> Vec<(String, Option<usize>)> {
-    let mut out: Vec<(String, Option<usize>)> = Vec::new();
-    let parts: Vec<&str> = name.split('.').map(str::trim).collect();
-    for (k, part) in parts.iter().enumerate() {
-        let mut resolved = out
-            .iter()
-            .map(|(n, i)| match i {
-                Some(i) => format!("{n}[{i}]"),
-                None => n.clone(),
-            })
-            .collect::<Vec<_>>();
-        resolved.push(part.to_string());
-        let key = resolved.join(".");
-        let index = if array && k + 1 == parts.len() {
-            let n = counts.entry(key).or_insert(0);
-            *n += 1;
-            Some(*n - 1)
-        } else {
-            counts.get(&key).map(|n| n - 1)
+/// Line (1-based) where a dotted field path (`fins[1].control.chord_ratio`) is written, from the
+/// spans of the parsed document (toml_edit): exact for sub-tables of arrays of tables
+/// (`[fins.control]` after the second `[[fins]]`), dotted keys, inline tables and arrays written
+/// over several lines. A table is located at its header, a key at its name, an array element at
+/// its value. Returns None when the field is not written in the file (a missing or defaulted
+/// field) or the text does not parse.
+pub fn locate(text: &str, path: &str) -> Option<usize> {
+    let doc = toml_edit::Document::parse(text).ok()?;
+    let mut node = Node::Item(doc.as_item());
+    let mut at: Option<usize> = None;
+    for (name, index) in segments(path) {
+        let (key, item) = node.child(&name)?;
+        // A table written under its own header is found there; anything else at its key.
+        let span = match item {
+            toml_edit::Item::Table(t) => t.span().or(key.span()),
+            _ => key.span(),
         };
-        out.push((part.to_string(), index));
+        at = span.map(|s| s.start).or(at);
+        node = Node::Item(item);
+        if let Some(i) = index {
+            let (element, span) = node.element(i)?;
+            at = span.map(|s| s.start).or(at);
+            node = element;
+        }
     }
-    out
+    at.map(|offset| text[..offset.min(text.len())].matches('\n').count() + 1)
 }
 
-/// Line (1-based) where a dotted field path is written, by a scan of table headers and keys.
-/// Returns None when the field is not written in the file (e.g. a missing or defaulted field).
-pub fn locate(text: &str, path: &str) -> Option<usize> {
-    let segs = segments(path);
-    let mut header: Vec<(String, Option<usize>)> = Vec::new();
-    let mut counts: std::collections::HashMap<String, usize> = Default::default();
-    let mut best: Option<(usize, usize)> = None; // (matched depth, line)
-                                                 // Names agree, and indices where both are given.
-    let agree = |h: &(String, Option<usize>), s: &(String, Option<usize>)| {
-        h.0 == s.0 && (h.1.is_none() || s.1.is_none() || h.1 == s.1)
-    };
-    let mut consider = |depth: usize, line: usize| {
-        if best.is_none_or(|(d, _)| depth > d) {
-            best = Some((depth, line));
+/// A place in a parsed document that a path segment can step into.
+#[derive(Clone, Copy)]
+enum Node<'a> {
+    Item(&'a toml_edit::Item),
+    Table(&'a toml_edit::Table),
+    Value(&'a toml_edit::Value),
+}
+
+impl<'a> Node<'a> {
+    /// The key and item of a table's (or inline table's) entry.
+    fn child(self, name: &str) -> Option<(&'a toml_edit::Key, &'a toml_edit::Item)> {
+        match self {
+            Node::Item(i) => i.as_table_like()?.get_key_value(name),
+            Node::Table(t) => t.get_key_value(name),
+            Node::Value(v) => v.as_inline_table()?.get_key_value(name),
         }
-    };
-    for (i, raw) in text.lines().enumerate() {
-        let line = raw.trim();
-        if line.starts_with('[') {
-            let array = line.starts_with("[[");
-            let name = line
-                .split('#')
-                .next()
-                .unwrap_or("")
-                .trim()
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim();
-            header = header_segments(name, array, &mut counts);
-            // A table written as its own header (`[hull.profile]`) is located there.
-            if header.len() == segs.len() && header.iter().zip(&segs).all(|(h, s)| agree(h, s)) {
-                consider(segs.len(), i + 1);
-            }
-            continue;
-        }
-        let Some(eq) = line.find('=') else { continue };
-        // A dotted key (`control.chord_ratio = 1`) continues the header's path.
-        let key: Vec<&str> = line[..eq].split('.').map(str::trim).collect();
-        // The header must be a prefix of the path (indices must agree where given).
-        if header.len() + key.len() > segs.len() {
-            continue;
-        }
-        let prefix_ok = header.iter().zip(&segs).all(|(h, s)| agree(h, s));
-        let key_ok = key
-            .iter()
-            .zip(&segs[header.len()..])
-            .all(|(k, s)| *k == s.0);
-        if !prefix_ok || !key_ok {
-            continue;
-        }
-        // Deeper parts of the path written inline on this line count as a better match.
-        let mut depth = header.len() + key.len();
-        for s in &segs[depth..] {
-            if line[eq..].contains(&s.0) {
-                depth += 1;
-            }
-        }
-        consider(depth, i + 1);
     }
-    best.map(|(_, l)| l)
+
+    /// Element `i` of an array of tables or of an array value, with its span.
+    fn element(self, i: usize) -> Option<(Node<'a>, Option<std::ops::Range<usize>>)> {
+        use toml_edit::{Item, Value};
+        let array = match self {
+            Node::Item(Item::ArrayOfTables(a)) => {
+                return a.get(i).map(|t| (Node::Table(t), t.span()))
+            }
+            Node::Item(Item::Value(Value::Array(a))) | Node::Value(Value::Array(a)) => a,
+            _ => return None,
+        };
+        array.get(i).map(|v| (Node::Value(v), v.span()))
+    }
 }
 
 /// The highest airspeed a command accepts: the model's aerodynamics are incompressible, so
@@ -367,6 +334,21 @@ mod tests {
         assert_eq!(locate(text, "hull.profile"), Some(11));
         assert_eq!(locate(text, "fins[2].control.chord_ratio"), Some(14));
         assert_eq!(locate(text, "thrusters[0].name"), Some(10));
+    }
+
+    #[test]
+    fn locates_keys_after_arrays_written_over_several_lines() {
+        // Rows of a multi-line array start with `[`, like a table header: a line scanner took
+        // them for headers and lost every later key. Element indices of array values are found
+        // at the element.
+        let text = "[[thrusters]]\nname = \"a\"\nthrust_vs_airspeed = [\n  [0.0, 1.0],\n  [10.0, 0.5],\n]\nshare = 2.0\n[mass]\n\"total_kg\" = 5\ncg_m = [0,\n 0, 1]\n";
+        assert_eq!(locate(text, "thrusters[0].share"), Some(7));
+        assert_eq!(locate(text, "thrusters[0].thrust_vs_airspeed[1]"), Some(5));
+        assert_eq!(locate(text, "thrusters[0].thrust_vs_airspeed"), Some(3));
+        assert_eq!(locate(text, "mass.total_kg"), Some(9));
+        assert_eq!(locate(text, "mass.cg_m[2]"), Some(11));
+        assert_eq!(locate(text, "thrusters[1].name"), None);
+        assert_eq!(locate("not [ toml", "a"), None);
     }
 }
 
