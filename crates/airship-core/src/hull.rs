@@ -36,7 +36,7 @@ pub struct Pchip {
 }
 
 impl Pchip {
-    /// Interpolant through the points (x[i], y[i]); x strictly increasing, at least two points.
+    /// Interpolant through the points (x\[i\], y\[i\]); x strictly increasing, at least two points.
     /// Node slopes by Fritsch-Carlson (harmonic mean, zero at local extrema).
     pub fn new(x: &[f64], y: &[f64]) -> Self {
         let n = x.len();

@@ -3,7 +3,7 @@
 //!
 //! # Naming
 //!
-//! A name is "<family> <kind>", from one speed's 4x4 block alone, so the same speed gets the same
+//! A name is "`<family> <kind>`", from one speed's 4x4 block alone, so the same speed gets the same
 //! names whatever other speeds are in the sweep.
 //!
 //! - **Families** (the paper's Sec. VI.C names): longitudinal `surge`, `heave-pitch`,
@@ -192,7 +192,7 @@ impl Stability {
 /// One named mode of a block at one speed: a real root or a complex pair of A_long or A_lat.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
-    /// "<family> <kind>", e.g. "surge subsidence", "roll oscillation", "yaw-roll divergence".
+    /// "`<family> <kind>`", e.g. "surge subsidence", "roll oscillation", "yaw-roll divergence".
     pub name: &'static str,
     /// The mode family (one of [`Block::families`]).
     pub family: &'static str,

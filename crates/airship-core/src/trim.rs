@@ -737,7 +737,7 @@ fn seeds(m: &Model, req: &TrimRequest) -> Vec<TrimResult> {
 }
 
 /// Solve a trim request robustly: from `start` if given, then from the default start, then from
-/// several other starting points ([`seeds`]). The first plausible trim is returned; a trim that
+/// several other starting points (`seeds`). The first plausible trim is returned; a trim that
 /// closes only at an implausible attitude ([`TrimResult::implausibility`]) is returned only if no
 /// start gives a plausible one (the caller must report it); otherwise the error of the start that
 /// came closest.

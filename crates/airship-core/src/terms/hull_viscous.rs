@@ -90,7 +90,7 @@ pub struct CrossflowGeometry {
 }
 
 impl CrossflowGeometry {
-    /// `mirrored` is the same hull turned end for end ([`Hull::mirrored`]).
+    /// `mirrored` is the same hull turned end for end ([`ProfileSpec::mirrored`](crate::hull::ProfileSpec::mirrored)).
     pub fn new(hull: &Hull, mirrored: &Hull, lamb: &LambFactors, eta: f64, cdc: f64) -> Self {
         CrossflowGeometry {
             forward: CrossflowStations::nose_leading(hull),
