@@ -107,6 +107,22 @@ impl Inputs {
     }
 }
 
+/// One fin's normal force at a state ([`Model::fin_loads`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct FinLoad {
+    /// The fin's name from the vehicle file.
+    pub name: String,
+    /// Its incidence (rad), as limited by its stall model.
+    pub alpha_rad: f64,
+    /// Dynamic pressure of the flow it sees (Pa).
+    pub dynamic_pressure_pa: f64,
+    /// Whether the axial flow reaches it from the tail (the mirrored geometry is used).
+    pub tail_leading: bool,
+    /// Its normal force and moment about the CV (Eqs. 16-20).
+    pub normal_force: Wrench,
+}
+
 /// Every term's force and moment, by name (body axes, about the CV).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Terms {
@@ -279,6 +295,35 @@ impl Model {
             v_air: s.velocity_m_s - self.wind_body(s),
             omega: s.omega_rad_s,
         }
+    }
+
+    /// Each fin's own part of the `fin_normal` term at a state in the model's steady air: its
+    /// incidence, dynamic pressure, whether the flow reaches it from the tail, and its normal
+    /// force and moment about the CV, with the same geometry the term uses (the mirrored one in
+    /// reverse flow), so that the loads sum to `Terms::fin_normal`. For reports; not on the
+    /// derivative path (it allocates).
+    pub fn fin_loads(&self, s: &State) -> Vec<FinLoad> {
+        let air = self.air_motion(s);
+        self.fins
+            .iter()
+            .map(|fin| {
+                let mut flow = fin.aero.flow(self.rho, &air);
+                let tail_leading = flow.u < 0.0;
+                let aero = if tail_leading {
+                    flow = fin.reverse.aero.flow(self.rho, &air);
+                    &fin.reverse.aero
+                } else {
+                    &fin.aero
+                };
+                FinLoad {
+                    name: fin.aero.geom.name.clone(),
+                    alpha_rad: flow.alpha,
+                    dynamic_pressure_pa: flow.q0,
+                    tail_leading,
+                    normal_force: aero.normal_force(&flow),
+                }
+            })
+            .collect()
     }
 
     /// Every term at a state and input, by name.

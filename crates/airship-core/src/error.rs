@@ -35,14 +35,16 @@ impl std::fmt::Display for Error {
     }
 }
 
+/// Transparent: `Display` already prints the inner error, so `source` is the inner error's own
+/// source (none of the core's errors has one), and an error-chain printer shows each message once.
 impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            Error::Spec(e) => Some(e),
-            Error::Trim(e) => Some(e),
-            Error::Sweep(e) => Some(e),
-            Error::Simulation(e) => Some(e),
-            Error::Linear(e) => Some(e),
+            Error::Spec(e) => std::error::Error::source(e),
+            Error::Trim(e) => std::error::Error::source(e),
+            Error::Sweep(e) => std::error::Error::source(e),
+            Error::Simulation(e) => std::error::Error::source(e),
+            Error::Linear(e) => std::error::Error::source(e),
         }
     }
 }

@@ -30,7 +30,7 @@ pub mod trim;
 pub mod vehicle;
 
 pub use environment::{AirSample, Environment, SteadyAir};
-pub use eom::{ControlCache, Inputs, State, StateDot, Term, TermSink, Terms};
+pub use eom::{ControlCache, FinLoad, Inputs, State, StateDot, Term, TermSink, Terms};
 pub use error::Error;
 pub use model::Model;
 pub use terms::Wrench;

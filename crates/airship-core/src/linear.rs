@@ -334,6 +334,10 @@ pub fn eigen_bases(a: &DMatrix<f64>) -> Result<Vec<EigenBasis>, LinearError> {
     }
     finite(a)?;
     let n = a.nrows();
+    // nalgebra's Schur decomposition underflows on an empty matrix; it has no eigenvalues.
+    if n == 0 {
+        return Ok(Vec::new());
+    }
     let vals = a.clone().complex_eigenvalues();
     let ac = a.map(|v| Complex::new(v, 0.0));
     let tol = 1e-7 * a.norm().max(1e-12);

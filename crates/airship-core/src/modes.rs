@@ -641,14 +641,9 @@ impl std::fmt::Display for SweepError {
     }
 }
 
-impl std::error::Error for SweepError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.reason {
-            SweepReason::Trim(e) => Some(e),
-            SweepReason::Linear(e) => Some(e),
-        }
-    }
-}
+/// No `source`: `Display` prints the reason already (a chain printer would repeat it); the typed
+/// reason is the public `reason` field.
+impl std::error::Error for SweepError {}
 
 /// A sweep that went on past the speeds it could not trim.
 #[derive(Debug, Clone)]

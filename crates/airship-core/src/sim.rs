@@ -188,7 +188,8 @@ pub struct Schedule {
 
 impl Schedule {
     /// Add the schedule's values at time t to `u`. A schedule without rows adds nothing; one row
-    /// holds its values for all t; with more rows a NaN time gives NaN values.
+    /// holds its values for all t; with more rows a NaN time gives NaN values, and so does a
+    /// column whose length is not the number of rows.
     pub fn add_to(&self, t: f64, u: &mut Inputs) {
         let ts = &self.time_s;
         let n = ts.len();
@@ -208,10 +209,12 @@ impl Schedule {
             (i, (t - ts[i]) / (ts[i + 1] - ts[i]))
         };
         for (c, v) in &self.columns {
-            let val = if n == 1 {
-                v[0]
-            } else {
-                v[i] + f * (v[i + 1] - v[i])
+            // A column with another number of values than there are rows (the fields are public)
+            // gives NaN, which the integrators refuse as a non-finite state, instead of panicking.
+            let val = match (v.len() == n, n) {
+                (false, _) => f64::NAN,
+                (true, 1) => v[0],
+                (true, _) => v[i] + f * (v[i + 1] - v[i]),
             };
             c.add(u, val);
         }
@@ -549,9 +552,13 @@ pub enum Integrator {
     },
 }
 
+/// The most fixed steps one run may take: 10^12 steps of a few microseconds each are weeks.
+pub const MAX_STEPS: f64 = 1e12;
+
 impl Integrator {
     /// Settings an integration can run with: a finite duration of at least zero, a finite step
-    /// greater than zero, tolerances in (0, 1). (A zero step would never end.)
+    /// greater than zero and at most [`MAX_STEPS`] of them, tolerances in (0, 1). (A zero step
+    /// would never end.)
     pub fn check(&self, duration_s: f64) -> Result<(), SimError> {
         let bad = |message: String| {
             Err(SimError {
@@ -568,6 +575,12 @@ impl Integrator {
             Integrator::Rk4 { step_s } if !(step_s.is_finite() && step_s > 0.0) => {
                 bad(format!("the RK4 step must be finite and greater than zero, got {step_s}"))
             }
+            // A step so small that the run would not end in a lifetime (and whose count overflows
+            // the step counter's precision) is refused rather than started.
+            Integrator::Rk4 { step_s } if duration_s / step_s > MAX_STEPS => bad(format!(
+                "the RK4 step {step_s} s would take {:.3e} steps over {duration_s} s (at most {MAX_STEPS:.0e})",
+                duration_s / step_s
+            )),
             Integrator::Adaptive {
                 rtol,
                 atol,

@@ -139,6 +139,35 @@ impl Default for TrimParams {
     }
 }
 
+impl TrimParams {
+    /// What makes these settings unusable, if anything: tolerances and the difference step must
+    /// be finite and greater than zero (a NaN acceptance threshold would accept any residual),
+    /// the acceptance threshold at least the target, and at least one iteration allowed.
+    pub fn problem(&self) -> Option<String> {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(self.target_residual) || !positive(self.accept_residual) {
+            Some(format!(
+                "target_residual {} and accept_residual {} must be finite and greater than zero",
+                self.target_residual, self.accept_residual
+            ))
+        } else if self.accept_residual < self.target_residual {
+            Some(format!(
+                "accept_residual {} is below target_residual {}",
+                self.accept_residual, self.target_residual
+            ))
+        } else if !positive(self.jacobian_step) {
+            Some(format!(
+                "jacobian_step {} must be finite and greater than zero",
+                self.jacobian_step
+            ))
+        } else if self.max_iterations == 0 {
+            Some("max_iterations must be at least 1".into())
+        } else {
+            None
+        }
+    }
+}
+
 /// Below this airspeed (m/s) a trim is a hover trim: incidence and control surfaces have no
 /// authority, so thrust magnitude and vectoring balance the static heaviness instead.
 pub const HOVER_SPEED_M_S: f64 = 0.5;
@@ -515,10 +544,25 @@ pub fn trim_from(
     req: &TrimRequest,
     start: Option<&TrimResult>,
 ) -> Result<TrimResult, TrimError> {
-    if !(req.speed_m_s.is_finite() && req.climb_rad.is_finite() && req.turn_rate_rad_s.is_finite())
+    let bad_request = if !(req.speed_m_s.is_finite()
+        && req.climb_rad.is_finite()
+        && req.turn_rate_rad_s.is_finite())
     {
+        Some((
+            "flight path (climb angle)",
+            "the requested speed, climb or turn rate is not a finite number".to_string(),
+        ))
+    } else {
+        req.params.problem().map(|why| {
+            (
+                "parameters",
+                format!("the trim parameters are not usable: {why}"),
+            )
+        })
+    };
+    if let Some((equation, why)) = bad_request {
         return Err(TrimError {
-            equation: "flight path (climb angle)",
+            equation,
             residual: f64::INFINITY,
             best: Box::new(TrimResult {
                 state: State::rest(),
@@ -531,7 +575,7 @@ pub fn trim_from(
                 residual: [f64::INFINITY; 7],
                 iterations: 0,
             }),
-            reason: Some("the requested speed, climb or turn rate is not a finite number".into()),
+            reason: Some(why),
         });
     }
     let g = m.g.max(1e-3);

@@ -181,3 +181,131 @@ fn adaptive_run_ended_with_a_step_below_1e_10_s() {
     .expect("the run reaches its end");
     assert_eq!(last_t, 60.0);
 }
+
+#[test]
+fn forces_listed_each_fins_load_with_the_forward_flow_geometry_in_reverse_flow() {
+    // `airship forces --alpha 170` listed per-fin normal forces computed with the nose-leading
+    // geometry while the `fin_normal` term used the mirrored one (tail leading): the list summed
+    // to -23 262 N m of pitching moment against the term's -29 067 N m. `Model::fin_loads` uses
+    // the term's geometry, so the loads sum to the term (to rounding: 1e-9 relative) in both
+    // directions of flow, and say which fins see the flow from the tail.
+    let m = common::skyship();
+    for (alpha_deg, reversed) in [(10.0_f64, false), (170.0, true), (-150.0, true)] {
+        let s = State {
+            velocity_m_s: airship_core::aero::air_velocity(10.0, alpha_deg.to_radians(), 0.1),
+            ..State::rest()
+        };
+        let loads = m.fin_loads(&s);
+        assert_eq!(loads.len(), m.fins().len());
+        assert!(
+            loads.iter().all(|l| l.tail_leading == reversed),
+            "alpha {alpha_deg}"
+        );
+        let sum = loads
+            .iter()
+            .fold(airship_core::Wrench::ZERO, |a, l| a + l.normal_force);
+        let term = m.terms(&s, &Inputs::default()).fin_normal;
+        let scale = term.moment.norm().max(term.force.norm());
+        assert!(scale > 1.0, "a load to compare at alpha {alpha_deg}");
+        assert!(
+            (sum.force - term.force).norm() <= 1e-9 * scale
+                && (sum.moment - term.moment).norm() <= 1e-9 * scale,
+            "alpha {alpha_deg}: fins sum to {sum:?}, the term is {term:?}"
+        );
+    }
+}
+
+#[test]
+fn schedule_with_a_short_column_indexed_past_its_end() {
+    // A column with fewer values than rows (the fields are public) indexed past its end. It
+    // gives NaN now, and a simulation flying it stops with an error instead of a panic.
+    let sch = Schedule {
+        time_s: vec![0.0, 10.0, 20.0],
+        columns: vec![(Command::Elevator, vec![0.0, 1.0])],
+    };
+    assert!(scheduled(&sch, 15.0).elevator_rad.is_nan());
+    let m = common::skyship();
+    let plan = InputPlan {
+        schedule: Some(sch),
+        ..Default::default()
+    };
+    let rk4 = airship_core::sim::Integrator::Rk4 { step_s: 0.1 };
+    let r = airship_core::sim::simulate(&m, &State::rest(), &plan, rk4, 20.0, |_, _, _| true);
+    assert!(r.is_err(), "a NaN command must not fly silently");
+}
+
+#[test]
+fn eigen_of_an_empty_matrix_underflowed_inside_nalgebra() {
+    // nalgebra's Schur decomposition subtracts 1 from the dimension: a 0 x 0 matrix panicked
+    // with overflow checks on. It has no eigenvalues.
+    use airship_core::linear;
+    let a = nalgebra::DMatrix::<f64>::zeros(0, 0);
+    assert!(linear::eigen(&a).unwrap().is_empty());
+    assert!(linear::eigen_bases(&a).unwrap().is_empty());
+}
+
+#[test]
+fn trim_with_a_nan_acceptance_threshold_accepted_any_residual() {
+    // `residual > NaN` is false: a NaN accept_residual accepted an unconverged point as a trim.
+    // Unusable parameters are refused, naming the parameter.
+    use airship_core::trim::{self, TrimParams, TrimRequest};
+    let m = common::skyship();
+    for params in [
+        TrimParams {
+            accept_residual: f64::NAN,
+            max_iterations: 1,
+            ..TrimParams::default()
+        },
+        TrimParams {
+            jacobian_step: 0.0,
+            ..TrimParams::default()
+        },
+        TrimParams {
+            max_iterations: 0,
+            ..TrimParams::default()
+        },
+        TrimParams {
+            accept_residual: 1e-12,
+            ..TrimParams::default()
+        },
+    ] {
+        let req = TrimRequest {
+            params,
+            ..TrimRequest::level(&m, 10.0)
+        };
+        let e = trim::trim(&m, &req).expect_err("unusable parameters");
+        assert_eq!(e.equation, "parameters", "{params:?}");
+        assert!(e.to_string().contains("trim parameters"), "{e}");
+    }
+    // The defaults pass the check and trim.
+    assert!(TrimParams::default().problem().is_none());
+    assert!(trim::trim(&m, &TrimRequest::level(&m, 10.0)).is_ok());
+}
+
+#[test]
+fn rk4_with_a_step_of_1e_300_s_would_never_end() {
+    // A positive but tiny step passed the check and started a run of ~1e301 steps.
+    use airship_core::sim::{Integrator, MAX_STEPS};
+    assert!(Integrator::Rk4 { step_s: 1e-300 }.check(60.0).is_err());
+    assert!(Integrator::Rk4 {
+        step_s: 60.0 / MAX_STEPS
+    }
+    .check(60.0)
+    .is_ok());
+    assert!(Integrator::Rk4 { step_s: 0.01 }.check(60.0).is_ok());
+}
+
+#[test]
+fn the_core_error_repeated_its_message_in_an_error_chain() {
+    // `Error` printed the inner error and also returned it as `source`: a chain printer
+    // ("error: X; caused by: X") showed each message twice. It is transparent now.
+    use std::error::Error as _;
+    let e: airship_core::Error = airship_core::linear::eigen(&nalgebra::DMatrix::zeros(2, 3))
+        .unwrap_err()
+        .into();
+    assert!(e.source().is_none());
+    assert!(
+        e.to_string().contains('2') && e.to_string().contains('3'),
+        "{e}"
+    );
+}

@@ -256,12 +256,11 @@ pub fn forces(
         terms.insert(n.to_string(), wrench_json(&w));
     }
     let fins: Vec<Value> = m
-        .fins()
+        .fin_loads(&s)
         .iter()
         .map(|f| {
-            let flow = f.aero.flow(m.air_density_kg_m3(), &m.air_motion(&s));
-            json!({"name": f.aero.geom.name, "alpha_deg": flow.alpha.to_degrees(), "dynamic_pressure_pa": flow.q0,
-                   "normal_force": wrench_json(&f.aero.normal_force(&flow))})
+            json!({"name": f.name, "alpha_deg": f.alpha_rad.to_degrees(), "dynamic_pressure_pa": f.dynamic_pressure_pa,
+                   "tail_leading": f.tail_leading, "normal_force": wrench_json(&f.normal_force)})
         })
         .collect();
     let total = t.total();
