@@ -601,6 +601,7 @@ fn named(
 
 /// A speed of a sweep that could not be analysed, and why.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SweepError {
     /// The speed that failed (m/s).
     pub speed_m_s: f64,

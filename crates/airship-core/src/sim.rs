@@ -563,6 +563,7 @@ impl Integrator {
         let bad = |message: String| {
             Err(SimError {
                 time_s: 0.0,
+                kind: SimErrorKind::Settings,
                 message,
             })
         };
@@ -628,11 +629,27 @@ pub struct SimStats {
     pub derivative_evaluations: usize,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+/// What kind of failure a [`SimError`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SimErrorKind {
+    /// The run could not start: a duration, step, tolerance or output interval it cannot use.
+    Settings,
+    /// The state (or the adaptive error estimate) became NaN or infinite: the run diverged, or
+    /// an input was not a number.
+    NonFiniteState,
+    /// The adaptive step size fell below 1e-10 s: the dynamics are too stiff for the tolerances.
+    StepTooSmall,
+}
+
 /// Why a simulation could not start or stopped.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SimError {
     /// When (s).
     pub time_s: f64,
+    /// What kind of failure.
+    pub kind: SimErrorKind,
     /// What went wrong.
     pub message: String,
 }
@@ -656,6 +673,7 @@ fn finite_state(t: f64, x: &StateVector) -> Result<(), SimError> {
     } else {
         Err(SimError {
             time_s: t,
+            kind: SimErrorKind::NonFiniteState,
             message: "the state became non-finite (NaN or infinite)".into(),
         })
     }
@@ -840,6 +858,7 @@ fn sampled_env(
     if !(interval_s.is_finite() && interval_s > 0.0) {
         return Err(SimError {
             time_s: 0.0,
+            kind: SimErrorKind::Settings,
             message: format!(
                 "the output interval must be finite and greater than zero, got {interval_s}"
             ),
@@ -1188,6 +1207,7 @@ fn dopri5(
         if h < 1e-10 {
             return Err(SimError {
                 time_s: t,
+                kind: SimErrorKind::StepTooSmall,
                 message: "adaptive step size fell below 1e-10 s".into(),
             });
         }
@@ -1274,6 +1294,7 @@ fn dopri5(
         if !factor.is_finite() {
             return Err(SimError {
                 time_s: t,
+                kind: SimErrorKind::NonFiniteState,
                 message: "the error estimate became non-finite".into(),
             });
         }

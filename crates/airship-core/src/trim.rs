@@ -390,6 +390,7 @@ impl TrimResult {
 
 /// A trim that could not be found: the equation that does not close, and the best point reached.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct TrimError {
     /// The equation that closes worst, and by how much (scaled).
     pub equation: &'static str,

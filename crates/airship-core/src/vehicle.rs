@@ -430,6 +430,7 @@ pub struct EnvironmentSpec {
 
 /// A problem with a vehicle description: the dotted path of the field and what is wrong.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SpecError {
     /// The field, as a dotted path (`fins[1].control.chord_ratio`).
     pub field: String,

@@ -309,3 +309,29 @@ fn the_core_error_repeated_its_message_in_an_error_chain() {
         "{e}"
     );
 }
+
+#[test]
+fn simulation_errors_could_only_be_told_apart_by_their_message() {
+    // SimError carried a message only: a bad setting and a diverged run looked alike to a program.
+    use airship_core::sim::{Integrator, SimErrorKind};
+    let e = Integrator::Rk4 { step_s: 0.0 }.check(1.0).unwrap_err();
+    assert_eq!(e.kind, SimErrorKind::Settings);
+    let m = common::skyship();
+    let plan = InputPlan {
+        base: Inputs {
+            elevator_rad: f64::NAN,
+            ..Inputs::default()
+        },
+        ..Default::default()
+    };
+    let e = airship_core::sim::simulate(
+        &m,
+        &State::rest(),
+        &plan,
+        Integrator::Rk4 { step_s: 0.1 },
+        1.0,
+        |_, _, _| true,
+    )
+    .unwrap_err();
+    assert_eq!(e.kind, SimErrorKind::NonFiniteState, "{e}");
+}
