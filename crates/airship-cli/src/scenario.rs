@@ -486,7 +486,9 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
     let integrator = match spec.integrator {
         IntegratorKind::Rk4 => Integrator::Rk4 { step_s: step },
         IntegratorKind::Adaptive => {
-            let tol = spec.tolerance.unwrap_or(1e-8);
+            let tol = spec
+                .tolerance
+                .unwrap_or(airship_core::sim::DEFAULT_TOLERANCE);
             if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
                 return Err(err(
                     &src,

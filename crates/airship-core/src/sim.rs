@@ -552,6 +552,11 @@ pub enum Integrator {
     },
 }
 
+/// The adaptive integrator's default relative and absolute tolerance (per step, RMS over the
+/// state), the one value the CLI and scenario files use when none is given (a scenario's
+/// `tolerance` and `--tolerance` override it).
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+
 /// The most fixed steps one run may take: 10^12 steps of a few microseconds each are weeks.
 pub const MAX_STEPS: f64 = 1e12;
 

@@ -734,7 +734,7 @@ fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
         }
         (Some(t), _) => t,
         (None, sim::Integrator::Adaptive { rtol, .. }) => rtol,
-        (None, _) => 1e-8,
+        (None, _) => sim::DEFAULT_TOLERANCE,
     };
     let kind = o.integrator.unwrap_or(if sc.integrator.is_adaptive() {
         scenario::IntegratorKind::Adaptive
