@@ -51,6 +51,12 @@ pub trait Environment {
     }
     /// Called after every accepted integration step with its end time and the CV's position.
     fn step_done(&mut self, _time_s: f64, _position_ned_m: &Vector3<f64>) {}
+    /// Whether `step_done` can change what `air` returns (default true, the safe answer). When
+    /// false, Dormand-Prince reuses a step's last stage as the next step's first, as it does
+    /// without an environment.
+    fn has_state(&self) -> bool {
+        true
+    }
 }
 
 /// Uniform air of one density moving with one steady wind: the vehicle file's `[environment]`
@@ -74,5 +80,8 @@ impl Environment for SteadyAir {
     #[inline(always)]
     fn is_uniform(&self) -> bool {
         true
+    }
+    fn has_state(&self) -> bool {
+        false
     }
 }

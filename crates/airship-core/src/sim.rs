@@ -527,7 +527,7 @@ impl<'a, 'e> Evaluator<'a, 'e> {
     /// derivative the next step starts from: true unless the inputs or the air may have changed
     /// in between (state-dependent commands, an environment with state of its own).
     fn last_stage_reusable(&self) -> bool {
-        self.env.is_none() && !self.ctl.depends_on_state()
+        self.env.as_ref().is_none_or(|e| !e.has_state()) && !self.ctl.depends_on_state()
     }
 }
 

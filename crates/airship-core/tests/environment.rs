@@ -355,3 +355,46 @@ fn dormand_prince_reuses_its_last_stage_and_ends_steps_on_input_breakpoints() {
     let d = sim::to_vector(&last) - sim::to_vector(&fine);
     assert!(d.norm() < 1e-6 * sim::to_vector(&fine).norm(), "{d}");
 }
+
+#[test]
+fn dormand_prince_in_the_default_steady_air_reuses_its_last_stage_like_the_run_without_one() {
+    // Steady air has no state of its own (`has_state` false): the adaptive run through the
+    // environment path takes the same steps, ends in the same state and costs the same number of
+    // derivative evaluations (6 per step, first same as last) as the run without an environment.
+    let m = windy_skyship();
+    let plan = InputPlan {
+        base: inputs(),
+        ..InputPlan::default()
+    };
+    let init = states()[1];
+    let dp = Integrator::Adaptive {
+        rtol: 1e-7,
+        atol: 1e-7,
+        max_step_s: 0.5,
+    };
+    let mut a = init;
+    let plain = sim::simulate(&m, &init, &plan, dp, 5.0, |_, s, _| {
+        a = *s;
+        true
+    })
+    .unwrap();
+    let mut b = init;
+    let mut env = m.steady_air();
+    let through = sim::simulate_in(
+        &m,
+        &mut env,
+        &init,
+        &mut plan.clone(),
+        dp,
+        5.0,
+        |_, s, _| {
+            b = *s;
+            true
+        },
+    )
+    .unwrap();
+    assert_eq!(a, b);
+    assert_eq!(plain.steps, through.steps);
+    assert_eq!(plain.derivative_evaluations, through.derivative_evaluations);
+    assert!(plain.steps > 5, "{plain:?}");
+}
