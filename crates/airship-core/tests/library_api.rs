@@ -155,3 +155,43 @@ fn a_controller_written_outside_the_crate_closes_the_loop() {
     .unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn the_start_here_path_runs_from_the_crate_root_alone() {
+    // The crate documentation's "Start here" table: vehicle -> model -> trim -> simulate ->
+    // linearise -> modes, with names imported from the root only. The checks are physical: a
+    // trimmed level flight stays level when flown with its own inputs (to 1e-6 m/s over 10 s,
+    // RK4's error at a 0.05 s step is far below that), the linear model has the documented eight
+    // states (longitudinal u w q theta, lateral v p r phi) with finite entries, and the sweep
+    // gives one result per speed.
+    use airship_core::{
+        linearize, simulate, sweep, trim, InputPlan, Integrator, Model, TrimRequest, VehicleSpec,
+    };
+    let spec: VehicleSpec = common::skyship_spec();
+    let m = Model::new(&spec).expect("the built-in Skyship-500 is valid");
+    let tr = trim(&m, &TrimRequest::level(&m, 12.0)).expect("trims at 12 m/s");
+    let plan = InputPlan {
+        base: tr.inputs,
+        ..InputPlan::default()
+    };
+    let mut last = tr.state;
+    simulate(
+        &m,
+        &tr.state,
+        &plan,
+        Integrator::Rk4 { step_s: 0.05 },
+        10.0,
+        |_, s, _| {
+            last = *s;
+            true
+        },
+    )
+    .expect("flies");
+    assert!((last.velocity_m_s - tr.state.velocity_m_s).norm() < 1e-6);
+    let lm = linearize(&m, &tr, airship_core::linear::RELATIVE_STEP);
+    let n = airship_core::linear::STATES.len();
+    assert_eq!((n, lm.a.nrows(), lm.a.ncols()), (8, 8, 8));
+    assert!(lm.a.iter().all(|v| v.is_finite()));
+    let modes = sweep(&m, &[8.0, 12.0]).expect("trims at both speeds");
+    assert_eq!(modes.len(), 2);
+}
