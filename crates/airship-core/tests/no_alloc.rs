@@ -1,6 +1,9 @@
 //! The state-derivative path allocates nothing (issue: benchmarks, "Rules"), and an integration's
 //! allocations do not grow with its length. Counted by a global allocator, per thread so that
 //! the test harness's own threads do not interfere.
+// Implementing GlobalAlloc is unsafe by definition: the one exception to the workspace's
+// `unsafe_code = "deny"`.
+#![allow(unsafe_code)]
 mod common;
 
 use airship_core::sim::{self, InputPlan, Integrator, Shape, Signal};
