@@ -354,11 +354,21 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
         &BUILTIN_SCENARIOS,
         "scenario",
     )?;
-    let spec: ScenarioSpec = input::parse_toml(&src)?;
     let base_dir: Option<PathBuf> = arg
         .map(Path::new)
         .filter(|p| p.exists())
         .and_then(|p| p.parent().map(Path::to_path_buf));
+    from_source(src, base_dir, duration_override)
+}
+
+/// As [`load`], from a scenario's text (`src`); a relative vehicle path is looked up in
+/// `base_dir` first (the scenario file's folder), then from the working directory.
+pub fn from_source(
+    src: Source,
+    base_dir: Option<PathBuf>,
+    duration_override: Option<f64>,
+) -> Result<Scenario, InputError> {
+    let spec: ScenarioSpec = input::parse_toml(&src)?;
     let resolve = |f: &str| -> String {
         match &base_dir {
             Some(d) if !Path::new(f).is_absolute() && d.join(f).exists() => {

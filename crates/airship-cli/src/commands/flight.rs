@@ -191,14 +191,15 @@ pub fn stability_line(st: Option<&modes::EquilibriumStability>) -> String {
     }
 }
 
-pub fn trim_cmd(
+/// A trim as `airship trim --json` prints it (with its stability), and the trim itself; what
+/// [`report_trim`] would print is in the value (`trim_aids`, `warnings`).
+pub fn trim_value(
     m: &Model,
     speed: f64,
     climb_deg: f64,
     turn_rate_deg_s: f64,
     aids: &[TrimVar],
-    as_json: bool,
-) -> Result<(), InputError> {
+) -> Result<(TrimResult, Option<modes::EquilibriumStability>, Value), InputError> {
     let r = if turn_rate_deg_s == 0.0 {
         trim_level(m, speed, climb_deg.to_radians(), aids)?
     } else {
@@ -219,13 +220,25 @@ pub fn trim_cmd(
             ))
         })?
     };
-    report_trim(m, &format!("trim at {speed} m/s"), &r);
     let stability = modes::equilibrium_stability(m, &r);
     let mut v = trim_json_checked(m, &r);
     v["stability"] = stability_json(stability.as_ref());
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
+    Ok((r, stability, v))
+}
+
+pub fn trim_cmd(
+    m: &Model,
+    speed: f64,
+    climb_deg: f64,
+    turn_rate_deg_s: f64,
+    aids: &[TrimVar],
+    as_json: bool,
+) -> Result<(), InputError> {
+    let (r, stability, v) = trim_value(m, speed, climb_deg, turn_rate_deg_s, aids)?;
+    report_trim(m, &format!("trim at {speed} m/s"), &r);
     emit(as_json, &v, || {
         let mut s = format!(
             "Trim at {speed} m/s, climb {climb_deg} deg, turn rate {turn_rate_deg_s} deg/s ({} iterations, largest scaled residual {:.2e})\n",
@@ -415,16 +428,14 @@ fn turn_outputs(
     write_figure(set, "turn_sweep", &fig)
 }
 
-/// Trim every rudder angle of a sweep, print the table (or JSON), write the files into `out` if
-/// given. Some angles failed: exit 3 after writing the rest; all failed: exit 2, nothing written.
-pub fn turn_report(
+/// The checks of a steady-turn sweep (airspeed, rudder range, a rudder to sweep), then the sweep:
+/// one point per rudder angle; an error when no angle could be trimmed.
+pub fn turn_points(
     m: &Model,
     speed_label: &str,
     speed: f64,
     rudders_deg: &[f64],
-    out: Option<&Path>,
-    as_json: bool,
-) -> Result<(), Failure> {
+) -> Result<Vec<TurnPoint>, Failure> {
     if speed < trim::HOVER_SPEED_M_S {
         return Err(Failure::Input(format!(
             "--speed: a steady turn needs airspeed (at least {} m/s)",
@@ -443,12 +454,26 @@ pub fn turn_report(
         )));
     }
     let pts = turn_sweep(m, speed, rudders_deg);
-    let failed = pts.iter().filter(|p| p.result.is_err()).count();
-    if failed == pts.len() {
+    if pts.iter().all(|p| p.result.is_err()) {
         return Err(Failure::Input(format!(
             "no steady turn could be trimmed at {speed_label} for any rudder angle (each is reported above); nothing written"
         )));
     }
+    Ok(pts)
+}
+
+/// Trim every rudder angle of a sweep, print the table (or JSON), write the files into `out` if
+/// given. Some angles failed: exit 3 after writing the rest; all failed: exit 2, nothing written.
+pub fn turn_report(
+    m: &Model,
+    speed_label: &str,
+    speed: f64,
+    rudders_deg: &[f64],
+    out: Option<&Path>,
+    as_json: bool,
+) -> Result<(), Failure> {
+    let pts = turn_points(m, speed_label, speed, rudders_deg)?;
+    let failed = pts.iter().filter(|p| p.result.is_err()).count();
     let files = match out {
         Some(dir) => {
             let mut set = OutputSet::begin(dir)?;
@@ -582,12 +607,34 @@ pub struct RowData {
 /// saturation flags.
 pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> RowData {
     line.clear();
+    let mut vals = Vec::with_capacity(ROW_CAPACITY);
+    let row = row_values(m, t, s, u, &mut vals);
+    // ryu: shortest round-trip formatting, deterministic and several times faster than Display.
+    let mut buf = ryu::Buffer::new();
+    // Every column but the last (the saturation flags, an integer).
+    for (i, x) in vals[..vals.len() - 1].iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        line.push_str(buf.format(*x));
+    }
+    line.push(',');
+    line.push_str(&row.saturation.bits().to_string());
+    row
+}
+
+/// Room for a row of every vehicle without reallocating (21 + 6 per term + 6 command columns).
+const ROW_CAPACITY: usize = 160;
+
+/// The numbers of one time-history row, in the columns of [`csv_header`], appended to `vals`
+/// (the `saturated` flags as a float); what [`csv_row`] formats.
+pub fn row_values(m: &Model, t: f64, s: &State, u: &Inputs, vals: &mut Vec<f64>) -> RowData {
     let (a, sat) = limits::applied(m, u);
     let ad = airship_core::aero::air_data(m, s);
     let (v, alpha, beta) = (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad);
     let (phi, theta, psi) = s.euler();
     let w = s.omega_rad_s;
-    let vals = [
+    vals.extend_from_slice(&[
         t,
         s.velocity_m_s.x,
         s.velocity_m_s.y,
@@ -609,33 +656,18 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> R
         a.aileron_rad.to_degrees(),
         a.thrust_n,
         a.vectoring_rad.to_degrees(),
-    ];
-    // ryu: shortest round-trip formatting, deterministic and several times faster than Display.
-    let mut buf = ryu::Buffer::new();
-    for (i, x) in vals.iter().enumerate() {
-        if i > 0 {
-            line.push(',');
-        }
-        line.push_str(buf.format(*x));
-    }
+    ]);
     for (_, wr) in m.terms(s, u).named() {
-        for x in wr.force.iter().chain(wr.moment.iter()) {
-            line.push(',');
-            line.push_str(buf.format(*x));
-        }
+        vals.extend(wr.force.iter().chain(wr.moment.iter()));
     }
-    for x in [
+    vals.extend_from_slice(&[
         u.elevator_rad.to_degrees(),
         u.rudder_rad.to_degrees(),
         u.aileron_rad.to_degrees(),
         u.thrust_n,
         u.vectoring_rad.to_degrees(),
-    ] {
-        line.push(',');
-        line.push_str(buf.format(x));
-    }
-    line.push(',');
-    line.push_str(&sat.bits().to_string());
+        f64::from(sat.bits()),
+    ]);
     RowData {
         airspeed_m_s: v,
         alpha_rad: alpha,
@@ -673,7 +705,8 @@ impl Default for SimOptions {
     }
 }
 
-fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
+/// Apply the command-line overrides to a scenario, each checked against it.
+pub fn apply_options(sc: &mut Scenario, o: &SimOptions) -> Result<(), InputError> {
     if sc.rudders_deg.is_some() {
         // A turn sweep is a set of trims: no time, no integrator.
         for (flag, given) in [

@@ -14,7 +14,9 @@ use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::Path;
 
-fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
+/// The linear model about the level trim at `speed` (with the sweeps' fallback aids), and the
+/// unknowns the trim needed besides the usual ones; the trim is reported on stderr.
+pub fn linear_at(m: &Model, speed: f64) -> Result<(LinearModel, Vec<trim::TrimVar>), InputError> {
     let (tr, extra) = trim::level_with_fallback(m, speed, None).map_err(|e| {
         InputError(format!(
             "trim at {speed} m/s: {}",
@@ -41,7 +43,8 @@ fn extra_names(extra: &[trim::TrimVar]) -> Vec<String> {
         .collect()
 }
 
-fn linear_json(lm: &LinearModel, speed: f64, extra: &[trim::TrimVar]) -> Value {
+/// The linear model as `airship linearize --json` prints it (without `files`).
+pub fn linear_json(lm: &LinearModel, speed: f64, extra: &[trim::TrimVar]) -> Value {
     let (lf, lt) = lm.coupling();
     json!({
         "speed_m_s": speed,
@@ -179,6 +182,22 @@ fn mode_json(md: &Mode) -> Value {
     })
 }
 
+/// A mode sweep as `airship modes --json` prints it (without `files`).
+pub fn modes_json(m: &Model, sweep: &modes::PartialSweep) -> Value {
+    json!({
+        "vehicle": m.spec().name,
+        "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
+        "speeds": sweep.speeds.iter().map(|s| json!({
+            "speed_m_s": s.speed_m_s,
+            "trim_extra_unknowns": extra_names(&s.trim_extra_unknowns),
+            "trim_aids": crate::commands::flight::trim_json(&s.trim)["trim_aids"].clone(),
+            "block_coupling": [s.coupling.0, s.coupling.1],
+            "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.trim().map_or_else(|| e.message(), crate::commands::flight::trim_error)})).collect::<Vec<_>>(),
+    })
+}
+
 pub fn modes_cmd(
     m: &Model,
     speeds: &[f64],
@@ -198,13 +217,12 @@ pub fn modes_cmd(
     for e in &sweep.untrimmed {
         crate::warn!("warning: mode sweep: {e} (speed skipped)");
     }
-    let r = sweep.speeds;
-    if r.is_empty() {
+    if sweep.speeds.is_empty() {
         return Err(Failure::Input(
             "mode sweep: no speed of the sweep could be trimmed (each is reported above); nothing written".into(),
         ));
     }
-    for sp in &r {
+    for sp in &sweep.speeds {
         if let Some(a) = crate::commands::flight::aid_summary(&sp.trim) {
             crate::warn!(
                 "note: trim at {} m/s applies an explicit trim aid: {a}",
@@ -215,24 +233,14 @@ pub fn modes_cmd(
     let files = match out {
         Some(dir) => {
             let mut set = OutputSet::begin(dir)?;
-            mode_plots(&mut set, m, &r)?;
+            mode_plots(&mut set, m, &sweep.speeds)?;
             set.commit()?
         }
         None => Vec::new(),
     };
-    let v = json!({
-        "vehicle": m.spec().name,
-        "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
-        "speeds": r.iter().map(|s| json!({
-            "speed_m_s": s.speed_m_s,
-            "trim_extra_unknowns": extra_names(&s.trim_extra_unknowns),
-            "trim_aids": crate::commands::flight::trim_json(&s.trim)["trim_aids"].clone(),
-            "block_coupling": [s.coupling.0, s.coupling.1],
-            "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-        "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.trim().map_or_else(|| e.message(), crate::commands::flight::trim_error)})).collect::<Vec<_>>(),
-        "files": files_json(&files),
-    });
+    let mut v = modes_json(m, &sweep);
+    v["files"] = files_json(&files);
+    let r = sweep.speeds;
     emit(as_json, &v, || {
         let mut s = format!(
             "Modes of {} (eigenvalue, natural frequency, damping ratio, stability)\n",
@@ -585,16 +593,29 @@ pub fn input_index(name: &str) -> Result<usize, InputError> {
 /// what the complex arithmetic of (jwI - A)^-1 B resolves.
 pub const BODE_RANGE_RAD_S: (f64, f64) = (1e-6, 1e6);
 
-pub fn bode_cmd(
+/// A frequency response and what it was computed from.
+pub struct BodeData {
+    /// The linear model it is of.
+    pub lm: LinearModel,
+    /// The trim's unknowns besides the usual ones.
+    pub extra: Vec<trim::TrimVar>,
+    pub freqs: Vec<f64>,
+    pub magnitude_db: Vec<f64>,
+    pub phase_deg: Vec<f64>,
+    /// "<output unit> per <input unit>".
+    pub unit: String,
+}
+
+/// The response of `output` to `input` at `speed` over `w` = (from, to, points) rad/s on a log
+/// grid; refused when it is zero or not finite.
+pub fn bode_data(
     m: &Model,
-    speed_arg: &SpeedArg,
+    speed: f64,
+    speed_label: &str,
     input: &str,
     output: &str,
     w: (f64, f64, usize),
-    out: Option<&Path>,
-    as_json: bool,
-) -> Result<(), Failure> {
-    let speed = speed_arg.m_s;
+) -> Result<BodeData, Failure> {
     let (i, o) = (input_index(input)?, state_index(output)?);
     let (lm, extra) = linear_at(m, speed)?;
     let freqs = linear::log_grid(w.0, w.1, w.2);
@@ -602,8 +623,7 @@ pub fn bode_cmd(
         .map_err(|e| Failure::Input(format!("bode: {e}; nothing written")))?;
     if mag.iter().all(|x| *x == f64::NEG_INFINITY) {
         return Err(Failure::Input(format!(
-            "bode: {input} has no effect on {output} at {} (the transfer function is zero at every frequency); nothing written",
-            speed_arg.label()
+            "bode: {input} has no effect on {output} at {speed_label} (the transfer function is zero at every frequency); nothing written",
         )));
     }
     if let Some(k) = mag
@@ -616,7 +636,40 @@ pub fn bode_cmd(
             freqs[k], mag[k]
         )));
     }
-    let unit = format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]);
+    Ok(BodeData {
+        lm,
+        extra,
+        freqs,
+        magnitude_db: mag,
+        phase_deg: ph,
+        unit: format!("{} per {}", STATE_UNITS[o], INPUT_UNITS[i]),
+    })
+}
+
+/// A frequency response as `airship bode --json` prints it (without `files`).
+pub fn bode_json(d: &BodeData, speed: f64, input: &str, output: &str) -> Value {
+    json!({
+        "speed_m_s": speed,
+        "input": input, "output": output,
+        "units": d.unit,
+        "frequency_rad_s": d.freqs, "magnitude_db": d.magnitude_db, "phase_deg": d.phase_deg,
+        "trim_extra_unknowns": extra_names(&d.extra),
+        "trim_aids": crate::commands::flight::trim_json(&d.lm.trim)["trim_aids"].clone(),
+    })
+}
+
+pub fn bode_cmd(
+    m: &Model,
+    speed_arg: &SpeedArg,
+    input: &str,
+    output: &str,
+    w: (f64, f64, usize),
+    out: Option<&Path>,
+    as_json: bool,
+) -> Result<(), Failure> {
+    let speed = speed_arg.m_s;
+    let d = bode_data(m, speed, &speed_arg.label(), input, output, w)?;
+    let (freqs, mag, ph, unit, lm) = (&d.freqs, &d.magnitude_db, &d.phase_deg, &d.unit, &d.lm);
     let files = match out {
         Some(dir) => {
             let mut set = OutputSet::begin(dir)?;
@@ -651,15 +704,8 @@ pub fn bode_cmd(
         }
         None => Vec::new(),
     };
-    let v = json!({
-        "speed_m_s": speed,
-        "input": input, "output": output,
-        "units": unit,
-        "frequency_rad_s": freqs, "magnitude_db": mag, "phase_deg": ph,
-        "trim_extra_unknowns": extra_names(&extra),
-        "trim_aids": crate::commands::flight::trim_json(&lm.trim)["trim_aids"].clone(),
-        "files": files_json(&files),
-    });
+    let mut v = bode_json(&d, speed, input, output);
+    v["files"] = files_json(&files);
     emit(as_json, &v, || {
         let aids = crate::commands::flight::aid_summary(&lm.trim)
             .map(|a| format!("trim aids: {a}\n"))

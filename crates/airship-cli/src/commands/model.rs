@@ -6,7 +6,8 @@ use airship_core::aero::Configuration;
 use airship_core::{Inputs, Model, State, VehicleSpec, Wrench};
 use serde_json::{json, Value};
 
-pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), InputError> {
+/// The resolved vehicle as `airship vehicle --json` prints it.
+pub fn vehicle_json(spec: &VehicleSpec, m: &Model) -> Value {
     let fins: Vec<Value> = m
         .fins()
         .iter()
@@ -71,7 +72,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             })
         })
         .collect();
-    let v = json!({
+    json!({
         "name": spec.name,
         "description": spec.description,
         "frames": {
@@ -114,7 +115,12 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         "fins": fins,
         "thrusters": thrusters,
         "drag_bodies": drag_bodies,
-    });
+    })
+}
+
+pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), InputError> {
+    let v = vehicle_json(spec, m);
+    let j = m.inertia_cv();
     emit(as_json, &v, || {
         let mut s = format!("{} — {}\n", spec.name, spec.description);
         s += &format!(
@@ -206,14 +212,19 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
     Ok(())
 }
 
-pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
-    let v = json!({
+/// The added-mass matrices as `airship added-mass --json` prints them.
+pub fn added_mass_json(m: &Model) -> Value {
+    json!({
         "order": ["u", "v", "w", "p", "q", "r"],
         "units": "kg, kg m, kg m^2; about the CV, body axes",
         "hull": matrix_json(m.added_mass_hull()),
         "fins": matrix_json(m.added_mass_fins()),
         "total": matrix_json(m.added_mass()),
-    });
+    })
+}
+
+pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
+    let v = added_mass_json(m);
     emit(as_json, &v, || {
         format!(
             "Added mass (order u v w p q r; kg, kg m, kg m^2; about the CV)\nhull (Eq. 8):\n{}fins (Eq. 10):\n{}total (Eq. 7):\n{}",
@@ -231,25 +242,28 @@ fn wrench_json(w: &Wrench) -> Value {
 
 pub use airship_core::aero::air_velocity as velocity;
 
-pub fn forces(
+/// The steady condition of `forces`: at rest in attitude and position, moving through the air
+/// at `speed` with the given angles (the wind added, so the airspeed is as asked).
+fn forces_state(m: &Model, speed: f64, alpha_deg: f64, beta_deg: f64) -> State {
+    State {
+        velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians())
+            + m.wind_ned_m_s(),
+        ..State::rest()
+    }
+}
+
+/// Every term's force and moment at a steady condition, as `airship forces --json` prints it.
+pub fn forces_json(
     m: &Model,
     speed: f64,
     alpha_deg: f64,
     beta_deg: f64,
     inputs: &Inputs,
-    as_json: bool,
-) -> Result<(), InputError> {
-    let s = State {
-        velocity_m_s: velocity(speed, alpha_deg.to_radians(), beta_deg.to_radians())
-            + m.wind_ned_m_s(),
-        ..State::rest()
-    };
+) -> Result<Value, InputError> {
+    let s = forces_state(m, speed, alpha_deg, beta_deg);
     // The forces are those of the commands as applied (every term clamps at its actuator);
     // both the commands and what was applied are reported, with the saturated channels.
     let (applied, sat) = airship_core::limits::applied(m, inputs);
-    for n in sat.names() {
-        crate::warn!("warning: the {n} command is beyond what the actuators can do: it is applied at the limit (see `controls` and `saturated`)");
-    }
     let t = m.terms(&s, inputs);
     let mut terms = serde_json::Map::new();
     for (n, w) in t.named() {
@@ -269,7 +283,7 @@ pub fn forces(
     if !(total.is_finite() && acc.iter().all(|v| v.is_finite())) {
         return Err(InputError("the forces at this condition are not finite (an input is far outside the model's range)".into()));
     }
-    let v = json!({
+    Ok(json!({
         "speed_m_s": speed, "alpha_deg": alpha_deg, "beta_deg": beta_deg,
         "axes": "body (x forward, y starboard, z down), moments about the CV",
         "controls": {
@@ -281,7 +295,23 @@ pub fn forces(
         "fins": fins,
         "total": wrench_json(&total),
         "accelerations": acc.as_slice(),
-    });
+    }))
+}
+
+pub fn forces(
+    m: &Model,
+    speed: f64,
+    alpha_deg: f64,
+    beta_deg: f64,
+    inputs: &Inputs,
+    as_json: bool,
+) -> Result<(), InputError> {
+    for n in airship_core::limits::applied(m, inputs).1.names() {
+        crate::warn!("warning: the {n} command is beyond what the actuators can do: it is applied at the limit (see `controls` and `saturated`)");
+    }
+    let v = forces_json(m, speed, alpha_deg, beta_deg, inputs)?;
+    let t = m.terms(&forces_state(m, speed, alpha_deg, beta_deg), inputs);
+    let total = t.total();
     emit(as_json, &v, || {
         let mut s = format!(
             "Steady condition: speed {speed} m/s, alpha {alpha_deg} deg, beta {beta_deg} deg (body axes, about the CV)\n{:24} {:>11} {:>11} {:>11} {:>12} {:>12} {:>12}\n",
