@@ -89,6 +89,52 @@ pub fn spec_error(src: &Source, e: &SpecError) -> InputError {
     }
 }
 
+/// An input error's message taken apart: the file (a source's name), the line and the field
+/// where the messages of [`parse_toml`] and [`spec_error`] (and the scenario's checks, in the same
+/// form) give them, and the problem. For callers that report errors as data (the Python package).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located {
+    pub file: Option<String>,
+    pub line: Option<usize>,
+    pub field: Option<String>,
+    pub problem: String,
+}
+
+/// Take apart "FILE: line N: field `F`: PROBLEM" (each part but the problem optional) for the
+/// first of `files` that the message starts with; a message about none of them is all problem.
+pub fn locate_message(msg: &str, files: &[&str]) -> Located {
+    let mut out = Located {
+        file: None,
+        line: None,
+        field: None,
+        problem: msg.to_string(),
+    };
+    let Some((file, mut rest)) = files
+        .iter()
+        .find_map(|f| Some((*f, msg.strip_prefix(f)?.strip_prefix(": ")?)))
+    else {
+        return out;
+    };
+    out.file = Some(file.to_string());
+    if let Some((n, r)) = rest
+        .strip_prefix("line ")
+        .and_then(|r| r.split_once(": "))
+        .and_then(|(n, r)| Some((n.parse().ok()?, r)))
+    {
+        out.line = Some(n);
+        rest = r;
+    }
+    if let Some((f, r)) = rest
+        .strip_prefix("field `")
+        .and_then(|r| r.split_once("`: "))
+    {
+        out.field = Some(f.to_string());
+        rest = r;
+    }
+    out.problem = rest.to_string();
+    out
+}
+
 /// Load and resolve a vehicle (default: the built-in Skyship-500).
 pub fn load_vehicle(arg: Option<&str>) -> Result<(VehicleSpec, Model), InputError> {
     let src = read_source(
@@ -299,6 +345,30 @@ mod tests {
         assert_eq!(locate(text, "fins[1].control.chord_ratio"), Some(8));
         assert_eq!(locate(text, "mass.inertia_kg_m2.ixx"), Some(10));
         assert_eq!(locate(text, "mass.total_kg"), None);
+    }
+
+    #[test]
+    fn messages_come_apart_into_file_line_field_problem() {
+        let src = Source {
+            name: "v.toml".into(),
+            text: "name = \"x\"\n[mass]\ntotal_kg = -1\n".into(),
+        };
+        let e = spec_error(
+            &src,
+            &SpecError {
+                field: "mass.total_kg".into(),
+                message: "must be positive".into(),
+            },
+        );
+        let l = locate_message(&e.0, &["other.toml", "v.toml"]);
+        assert_eq!(l.file.as_deref(), Some("v.toml"));
+        assert_eq!(l.line, Some(3));
+        assert_eq!(l.field.as_deref(), Some("mass.total_kg"));
+        assert_eq!(l.problem, "must be positive");
+        let l = locate_message("v.toml: line 2: expected `=`", &["v.toml"]);
+        assert_eq!((l.line, l.field, l.problem.as_str()), (Some(2), None, "expected `=`"));
+        let l = locate_message("trim at 5 m/s: no trim", &["v.toml"]);
+        assert_eq!((l.file, l.problem.as_str()), (None, "trim at 5 m/s: no trim"));
     }
 
     #[test]

@@ -662,6 +662,25 @@ fn rk4_step(ev: &mut Evaluator, t: f64, t_next: f64, x: &StateVector) -> StateVe
     xn
 }
 
+/// One RK4 step of a flight from `(t, x)` to `t_next` with any controller, taken exactly as
+/// [`simulate_with`] takes each of its steps (the same stages, the quaternion renormalised, the
+/// controller's `step_done` called after it): for a caller that advances a flight one step at a
+/// time, e.g. a controller in another language closing the loop. Stepping k h to (k + 1) h
+/// from t = 0 repeats a [`simulate_with`] run with step h bit for bit.
+pub fn rk4_step_with(
+    m: &Model,
+    ctl: &mut dyn Controller,
+    t: f64,
+    t_next: f64,
+    x: &StateVector,
+) -> Result<StateVector, SimError> {
+    let mut ev = Evaluator::new(m, ctl, None);
+    let xn = rk4_step(&mut ev, t, t_next, x);
+    finite_state(t_next, &xn)?;
+    ev.step_done(t_next, &xn);
+    Ok(xn)
+}
+
 #[inline]
 fn normalise_quaternion(x: &mut StateVector) {
     let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();

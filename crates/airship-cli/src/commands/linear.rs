@@ -606,19 +606,18 @@ pub struct BodeData {
     pub unit: String,
 }
 
-/// The response of `output` to `input` at `speed` over `w` = (from, to, points) rad/s on a log
-/// grid; refused when it is zero or not finite.
+/// The response of `output` to `input` at `speed` at the frequencies `freqs` (rad/s); refused
+/// when it is zero or not finite.
 pub fn bode_data(
     m: &Model,
     speed: f64,
     speed_label: &str,
     input: &str,
     output: &str,
-    w: (f64, f64, usize),
+    freqs: Vec<f64>,
 ) -> Result<BodeData, Failure> {
     let (i, o) = (input_index(input)?, state_index(output)?);
     let (lm, extra) = linear_at(m, speed)?;
-    let freqs = linear::log_grid(w.0, w.1, w.2);
     let (mag, ph) = linear::bode(&lm, i, o, &freqs)
         .map_err(|e| Failure::Input(format!("bode: {e}; nothing written")))?;
     if mag.iter().all(|x| *x == f64::NEG_INFINITY) {
@@ -668,7 +667,8 @@ pub fn bode_cmd(
     as_json: bool,
 ) -> Result<(), Failure> {
     let speed = speed_arg.m_s;
-    let d = bode_data(m, speed, &speed_arg.label(), input, output, w)?;
+    let freqs = linear::log_grid(w.0, w.1, w.2);
+    let d = bode_data(m, speed, &speed_arg.label(), input, output, freqs)?;
     let (freqs, mag, ph, unit, lm) = (&d.freqs, &d.magnitude_db, &d.phase_deg, &d.unit, &d.lm);
     let files = match out {
         Some(dir) => {
