@@ -40,6 +40,51 @@ fn located_error(py: Python<'_>, kind: &str, msg: &str, files: &[&str]) -> PyErr
     make().unwrap_or_else(|e| e)
 }
 
+/// As [`located_error`] for an error in `text` (the source named first in `files`): a message
+/// with a line but no field (a TOML error: syntax, an unknown field, a wrong type) gets the
+/// dotted path of the key written on that line.
+fn text_error(py: Python<'_>, kind: &str, msg: &str, files: &[&str], text: &str) -> PyErr {
+    let l = input::locate_message(msg, files);
+    match (l.field, l.line) {
+        (None, Some(line)) => match key_path_at(text, line) {
+            Some(field) => {
+                let err = located_error(py, kind, msg, files);
+                let _ = err.value(py).setattr("field", field);
+                err
+            }
+            None => located_error(py, kind, msg, files),
+        },
+        _ => located_error(py, kind, msg, files),
+    }
+}
+
+/// The dotted path of the key on line `line` (1-based) of a TOML text: the table header above it
+/// (`[[fins]]` counted into an index) and the key before the `=`.
+fn key_path_at(text: &str, line: usize) -> Option<String> {
+    let mut header = String::new();
+    let mut counts: std::collections::HashMap<String, usize> = Default::default();
+    for (i, raw) in text.lines().enumerate() {
+        let t = raw.split('#').next().unwrap_or("").trim();
+        if i + 1 == line {
+            let (key, _) = t.split_once('=')?;
+            let key = key.trim().trim_matches('"');
+            return Some(if header.is_empty() {
+                key.to_string()
+            } else {
+                format!("{header}.{key}")
+            });
+        }
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let n = counts.entry(name.trim().to_string()).or_insert(0);
+            header = format!("{}[{}]", name.trim(), *n);
+            *n += 1;
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            header = name.trim().to_string();
+        }
+    }
+    None
+}
+
 fn error(py: Python<'_>, kind: &str, msg: &str) -> PyErr {
     located_error(py, kind, msg, &[])
 }
@@ -102,7 +147,7 @@ impl Vehicle {
     fn from_source(py: Python<'_>, src: Source) -> PyResult<Vehicle> {
         let names = [src.name.as_str()];
         let spec: VehicleSpec = input::parse_toml(&src)
-            .map_err(|e| located_error(py, "VehicleError", &e.0, &names))?;
+            .map_err(|e| text_error(py, "VehicleError", &e.0, &names, &src.text))?;
         let model = CoreModel::new(&spec).map_err(|e| {
             located_error(py, "VehicleError", &input::spec_error(&src, &e).0, &names)
         })?;
