@@ -366,9 +366,15 @@ mod tests {
         assert_eq!(l.field.as_deref(), Some("mass.total_kg"));
         assert_eq!(l.problem, "must be positive");
         let l = locate_message("v.toml: line 2: expected `=`", &["v.toml"]);
-        assert_eq!((l.line, l.field, l.problem.as_str()), (Some(2), None, "expected `=`"));
+        assert_eq!(
+            (l.line, l.field, l.problem.as_str()),
+            (Some(2), None, "expected `=`")
+        );
         let l = locate_message("trim at 5 m/s: no trim", &["v.toml"]);
-        assert_eq!((l.file, l.problem.as_str()), (None, "trim at 5 m/s: no trim"));
+        assert_eq!(
+            (l.file, l.problem.as_str()),
+            (None, "trim at 5 m/s: no trim")
+        );
     }
 
     #[test]

@@ -171,10 +171,7 @@ impl Vehicle {
                 return Err(error(
                     py,
                     "VehicleError",
-                    &format!(
-                        "`{name}` is not a built-in vehicle ({})",
-                        names.join(", ")
-                    ),
+                    &format!("`{name}` is not a built-in vehicle ({})", names.join(", ")),
                 ));
             };
             Vehicle::from_source(
@@ -264,28 +261,47 @@ const CONTROL_NAMES: [&str; 5] = [
 /// Set the commands named in `controls` (a dict of CONTROL_NAMES to numbers) in `u`.
 fn apply_controls(u: &mut Inputs, controls: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
     let Some(c) = controls else { return Ok(()) };
+    let py = c.py();
+    // Keyword names at a call site are interned strings: compare by identity first (the hot
+    // path of `Simulation.step`), by text only when that fails.
+    let interned = [
+        pyo3::intern!(py, "elevator_deg"),
+        pyo3::intern!(py, "rudder_deg"),
+        pyo3::intern!(py, "aileron_deg"),
+        pyo3::intern!(py, "thrust_n"),
+        pyo3::intern!(py, "vectoring_deg"),
+    ];
     for (k, v) in c.iter() {
-        let key: String = k.extract()?;
-        let x: f64 = v.extract().map_err(|_| {
-            PyTypeError::new_err(format!("{key}: must be a number"))
-        })?;
+        let index = match interned.iter().position(|n| k.is(n)) {
+            Some(i) => i,
+            None => {
+                let key: String = k.extract()?;
+                CONTROL_NAMES
+                    .iter()
+                    .position(|n| *n == key)
+                    .ok_or_else(|| {
+                        PyTypeError::new_err(format!(
+                            "`{key}` is not a control ({})",
+                            CONTROL_NAMES.join(", ")
+                        ))
+                    })?
+            }
+        };
+        let name = CONTROL_NAMES[index];
+        let x: f64 = v
+            .extract()
+            .map_err(|_| PyTypeError::new_err(format!("{name}: must be a number")))?;
         if !x.is_finite() {
             return Err(PyValueError::new_err(format!(
-                "{key}: must be a finite number, got {x}"
+                "{name}: must be a finite number, got {x}"
             )));
         }
-        match key.as_str() {
-            "elevator_deg" => u.elevator_rad = x.to_radians(),
-            "rudder_deg" => u.rudder_rad = x.to_radians(),
-            "aileron_deg" => u.aileron_rad = x.to_radians(),
-            "thrust_n" => u.thrust_n = x,
-            "vectoring_deg" => u.vectoring_rad = x.to_radians(),
-            _ => {
-                return Err(PyTypeError::new_err(format!(
-                    "`{key}` is not a control ({})",
-                    CONTROL_NAMES.join(", ")
-                )))
-            }
+        match index {
+            0 => u.elevator_rad = x.to_radians(),
+            1 => u.rudder_rad = x.to_radians(),
+            2 => u.aileron_rad = x.to_radians(),
+            3 => u.thrust_n = x,
+            _ => u.vectoring_rad = x.to_radians(),
         }
     }
     Ok(())
@@ -313,7 +329,9 @@ fn aids_arg(aids: Vec<String>) -> PyResult<Vec<TrimVar>> {
     let mut out: Vec<TrimVar> = Vec::new();
     for n in aids {
         let a = AidAxis::parse(n.trim()).map(TrimVar::Aid).ok_or_else(|| {
-            PyValueError::new_err(format!("aids: `{n}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"))
+            PyValueError::new_err(format!(
+                "aids: `{n}` is not one of force_x, force_y, force_z, moment_x, moment_y, moment_z"
+            ))
         })?;
         if out.contains(&a) {
             return Err(PyValueError::new_err(format!(
@@ -636,10 +654,9 @@ impl Linearization {
         kw.set_item("states", STATES.to_vec())?;
         kw.set_item("inputs", INPUTS.to_vec())?;
         kw.set_item("outputs", STATES.to_vec())?;
-        control.getattr("StateSpace")?.call(
-            (self.a(py), self.b(py), self.c(py), self.d(py)),
-            Some(&kw),
-        )
+        control
+            .getattr("StateSpace")?
+            .call((self.a(py), self.b(py), self.c(py), self.d(py)), Some(&kw))
     }
     fn __repr__(&self) -> String {
         format!("Linearization(speed_m_s={})", self.speed)
@@ -706,7 +723,10 @@ fn start_trim(py: Python<'_>, m: &CoreModel, trim: &Bound<'_, PyAny>) -> PyResul
     if let Some(a) = d.get_item("trim_aids")? {
         for k in a.cast::<PyDict>()?.keys() {
             let k: String = k.extract()?;
-            let axis = k.trim_end_matches("_n_m").trim_end_matches("_n").to_string();
+            let axis = k
+                .trim_end_matches("_n_m")
+                .trim_end_matches("_n")
+                .to_string();
             aids.push(axis);
         }
     }
@@ -912,9 +932,8 @@ fn load_scenario(py: Python<'_>, arg: &str, duration: Option<f64>) -> PyResult<S
 
 /// The scenario's model, vehicle errors as `VehicleError` naming the vehicle file.
 fn scenario_model(py: Python<'_>, sc: &Scenario) -> PyResult<CoreModel> {
-    flight::load_model(sc).map_err(|e| {
-        located_error(py, "VehicleError", &e.0, &[sc.vehicle_source.name.as_str()])
-    })
+    flight::load_model(sc)
+        .map_err(|e| located_error(py, "VehicleError", &e.0, &[sc.vehicle_source.name.as_str()]))
 }
 
 /// Fly a scenario (a built-in name, a path or a scenario file's text) as `airship simulate
@@ -971,7 +990,9 @@ fn simulate<'py>(
                 Some(ap) => {
                     sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
                 }
-                None => sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe),
+                None => {
+                    sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
+                }
             }
             .map_err(|e| format!("scenario {}: {e}", sc.spec.name))?;
             Ok(vals)
@@ -1054,7 +1075,10 @@ fn batch<'py>(
                         return Err(error(
                             py,
                             "ScenarioError",
-                            &format!("scenario {}: a turn sweep cannot be batched; use Model.turn", sc.spec.name),
+                            &format!(
+                                "scenario {}: a turn sweep cannot be batched; use Model.turn",
+                                sc.spec.name
+                            ),
                         ));
                     }
                     scenario_model(py, &sc)?;
