@@ -316,3 +316,61 @@ fn turn_reports_the_stability_of_each_turn() {
         "{out}"
     );
 }
+
+/// The shipped scenarios directory (the Zeppelin NT's scenarios name their vehicle relative to it).
+fn scenarios_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+#[test]
+fn zeppelin_nt_flies_under_speed_altitude_and_heading_holds() {
+    // scenarios/zeppelin_nt_holds.toml: the NT (directionally divergent, sideslip-yaw root +0.052
+    // 1/s at 15 m/s) trimmed at 15 m/s turns to 30 deg and holds it. Asserted from 100 s on
+    // (after the turn, about 40 s): heading within 0.5 deg of the target, altitude within 1 m of
+    // the start, airspeed within 1 % of 15 m/s (the figure for the speed hold), the yaw
+    // rate below 0.05 deg/s (straight flight, not the divergence). Measured: 30.00 deg, within
+    // 0.3 m, 15.00 m/s.
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("o");
+    let (c, _, e) = airship_in(
+        &scenarios_dir(),
+        &["simulate", "zeppelin_nt_holds.toml", "--out", out.to_str().unwrap()],
+    );
+    assert_eq!(c, 0, "{e}");
+    let r = rows(
+        &out,
+        &["time_s", "psi_deg", "down_m", "airspeed_m_s", "r_deg_s"],
+    );
+    let late: Vec<_> = r.iter().filter(|x| x[0] >= 100.0).collect();
+    assert!(late.len() > 100);
+    for x in late {
+        assert!((x[1] - 30.0).abs() < 0.5, "heading {x:?}");
+        assert!(x[2].abs() < 1.0, "altitude {x:?}");
+        assert!((x[3] - 15.0).abs() < 0.15, "airspeed {x:?}");
+        assert!(x[4].abs() < 0.05, "yaw rate {x:?}");
+    }
+}
+
+#[test]
+fn zeppelin_nt_turns_the_rudders_way_when_flown() {
+    // scenarios/zeppelin_nt_turn.toml: +10 deg of rudder (nose left in the model's convention)
+    // at 15 m/s with speed and altitude held. The steady-turn solver finds no equilibrium on
+    // the controls alone for this divergent ship; flown, it must turn left (negative yaw rate,
+    // the rudder's sense) and keep turning: over the last 60 s the yaw rate is negative and
+    // steady (spread below 0.1 deg/s). Measured: -8.34 deg/s at 51 deg of sideslip, 6.8 m/s,
+    // the thrust at what the propellers' airspeed table leaves (a spin: docs/zeppelin-nt.md).
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("o");
+    let v = json_in(
+        &scenarios_dir(),
+        &["simulate", "zeppelin_nt_turn.toml", "--out", out.to_str().unwrap(), "--json"],
+    );
+    assert_eq!(v["scenario"], "zeppelin_nt_turn");
+    let r = rows(&out, &["time_s", "r_deg_s"]);
+    let last: Vec<f64> = r.iter().filter(|x| x[0] >= 400.0).map(|x| x[1]).collect();
+    let (lo, hi) = last
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(hi < -1.0, "turns left: {lo}..{hi}");
+    assert!(hi - lo < 0.1, "steady: {lo}..{hi}");
+}

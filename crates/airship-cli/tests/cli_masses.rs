@@ -210,3 +210,29 @@ fn bad_masses_name_file_field_and_line() {
         "{err}"
     );
 }
+
+#[test]
+fn vehicle_text_rounds_the_cg_and_prints_no_negative_zero() {
+    // A [[masses]] vehicle's CG is a derived number (2500 / 6309 = 0.39626... m): the text report
+    // gives it to the millimetre like every other position. A ship whose mass is its displaced
+    // air less 0.01 kg has a heaviness of -0.01 kg, "+0.0" to one decimal, not "-0.0".
+    let (code, out, err, _d) = run(&with_masses(PARTS), &[]);
+    assert_eq!(code, 0, "{err}");
+    let line = out.lines().find(|l| l.starts_with("mass ")).unwrap();
+    assert!(line.contains("CG [0.396, 0.000, 0.476] m"), "{line}");
+    let (_, j, _, _d) = run(&with_masses(PARTS), &["--json"]);
+    let v: serde_json::Value = serde_json::from_str(&j).unwrap();
+    let air = v["mass"]["displaced_air_kg"].as_f64().unwrap();
+    let light = with_masses(&PARTS.replace(
+        "mass_kg = 4889.0",
+        &format!("mass_kg = {}", 4889.0 + (air - 6309.0) - 0.01),
+    ));
+    let (code, out, err, _d) = run(&light, &[]);
+    assert_eq!(code, 0, "{err}");
+    let line = out.lines().find(|l| l.starts_with("mass ")).unwrap();
+    assert!(line.contains("heaviness +0.0 kg"), "{line}");
+    // Nor in the positions (the thrusters' y = -2.4 m is not a negative zero).
+    for l in out.lines().filter(|l| l.starts_with("thruster") || l.contains(" m from the nose")) {
+        assert!(!l.contains("-0.000"), "{l}");
+    }
+}

@@ -203,7 +203,7 @@ impl Controller for Autopilot {
         // Conditional integration (anti-windup): skip a channel whose command is beyond the
         // actuator's limit in the direction its integral would push it further.
         let raw = self.inputs(m, t, s);
-        let (applied, _) = limits::applied(m, &raw);
+        let (applied, _) = limits::applied_at(m, &raw, s);
         let pushes_further = |excess: f64, push: f64| excess * push > 0.0;
         if let Some(h) = &self.speed {
             let push = h.integral_gain_n_per_m * e[0];

@@ -4,8 +4,10 @@
 //! actuators apply them and says which channels are saturated, so outputs record what the
 //! vehicle really did, not what was asked.
 
-use crate::eom::Inputs;
+use crate::eom::{Inputs, State};
 use crate::model::Model;
+use crate::terms::thrust::Thruster;
+use crate::terms::AirMotion;
 use crate::terms::control_surface::SurfaceCommands;
 use crate::trim::{self, TrimVar};
 
@@ -81,7 +83,22 @@ impl Saturation {
 /// either way). Thrust is limited to
 /// 0..[`trim::thrust_limit`] and vectoring to the union of the thrusters' ranges. Applying the
 /// limited commands gives exactly the same forces as the raw ones.
+///
+/// Without a state, a thruster's limit is its `max_thrust_n`; a thruster with a
+/// `thrust_vs_airspeed` table delivers less at speed, which [`applied_at`] accounts for.
 pub fn applied(m: &Model, u: &Inputs) -> (Inputs, Saturation) {
+    applied_with(m, u, None)
+}
+
+/// As [`applied`] at a state: a thruster with a `thrust_vs_airspeed` table is limited to the
+/// thrust available at the axial airspeed at it (in the model's steady air), as the thrust term
+/// applies it, so the thrust command is clipped where the thrusters really stop and a thruster
+/// at what the airspeed leaves it is reported saturated. Without tables this is [`applied`].
+pub fn applied_at(m: &Model, u: &Inputs, s: &State) -> (Inputs, Saturation) {
+    applied_with(m, u, Some(m.air_motion(s)))
+}
+
+fn applied_with(m: &Model, u: &Inputs, air: Option<AirMotion>) -> (Inputs, Saturation) {
     let mut a = *u;
     let mut s = Saturation::default();
     // An iterator, not a collected Vec: this runs once per recorded row.
@@ -138,13 +155,24 @@ pub fn applied(m: &Model, u: &Inputs) -> (Inputs, Saturation) {
         raw.abs() > f.max_deflection_rad * (1.0 + 1e-12)
     });
     if trim::has_thrust(m) {
-        let (lo, hi) = trim::bounds(m, TrimVar::Thrust);
-        if u.thrust_n < lo || u.thrust_n > hi {
-            a.thrust_n = u.thrust_n.clamp(lo, hi);
+        // The most each thruster delivers here (the thrust term's clamp); without a state or a
+        // table, its maximum, and the limit is then trim::bounds' exactly.
+        let avail = |t: &Thruster| match (&air, &t.airspeed_table) {
+            (Some(air), Some(_)) => t.available_n(air.at(&t.position_m).x),
+            _ => t.max_thrust_n,
+        };
+        let hi = m
+            .thrusters
+            .iter()
+            .filter(|t| t.share > 0.0)
+            .map(|t| avail(t) / t.share)
+            .fold(0.0, f64::max);
+        if u.thrust_n < 0.0 || u.thrust_n > hi {
+            a.thrust_n = u.thrust_n.clamp(0.0, hi);
         }
         s.thrust = m.thrusters.iter().filter(|t| t.share > 0.0).any(|t| {
             let x = t.share * u.thrust_n;
-            x < 0.0 || x > t.max_thrust_n * (1.0 + 1e-12)
+            x < 0.0 || x > avail(t) * (1.0 + 1e-12)
         });
         let (vlo, vhi) = trim::bounds(m, TrimVar::Vectoring);
         if u.vectoring_rad < vlo || u.vectoring_rad > vhi {

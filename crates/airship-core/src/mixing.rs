@@ -16,7 +16,8 @@
 //! F_x has no lift part (n has no x component); the flaps' drag (Eq. 26) is even in the deflection
 //! and is not mixed. Moment rows are divided by the hull length so that they weigh like forces
 //! when the system has no exact solution. The gains are scaled so the largest |gain| is 1; a
-//! channel the flaps cannot produce (its moment not above 1e-9 of the best) gets zero gains.
+//! channel the flaps cannot produce (its moment not above 1e-9 of the best) gets zero gains, and
+//! a gain below 1e-12 of the largest is zero (an exact zero is not left as rounding noise).
 
 use nalgebra::{DMatrix, DVector, Vector6};
 
@@ -62,6 +63,12 @@ fn solve(columns: &[Vector6<f64>], rows: &[usize], length_m: f64) -> Vec<f64> {
     if !(big.is_finite() && big > 0.0 && achieved > 1e-9 * a.row(0).norm() * g.norm()) {
         return zero;
     }
-    // +0.0 so that no -0 is reported.
-    g.iter().map(|x| x / big + 0.0).collect()
+    // A gain below 1e-12 of the largest is zero: the decomposition leaves rounding (1e-15) where
+    // the exact gain is zero (the elevator on an inverted Y's upper flap), and a flap with such
+    // a gain would count as unsaturated up to 1e15 times its limit (limits::applied,
+    // trim::control_limit). +0.0 so that no -0 is reported.
+    g.iter()
+        .map(|x| x / big)
+        .map(|x| if x.abs() < 1e-12 { 0.0 } else { x + 0.0 })
+        .collect()
 }

@@ -269,6 +269,21 @@ fn resolve_mass(spec: &VehicleSpec, hull: &Hull) -> Result<ResolvedMass, SpecErr
                     "the components' total mass must be greater than zero",
                 ));
             }
+            // A gondola may hang below the hull, but the whole ship's CG lies within it (as
+            // `mass.cg_m` must).
+            let radial = p.cg_m.y.hypot(p.cg_m.z);
+            if radial > 0.5 * d {
+                return Err(spec_err(
+                    "masses",
+                    format!(
+                        "the components' CG lies {} m from the hull's axis, outside the hull \
+                         (largest radius {} m): the mass includes the envelope and its gas, so \
+                         the CG lies within the hull",
+                        show((radial * 1e3).round() / 1e3),
+                        show(0.5 * d)
+                    ),
+                ));
+            }
             (
                 ResolvedMass {
                     total_kg: p.total_kg,

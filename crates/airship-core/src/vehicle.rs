@@ -910,7 +910,7 @@ fn moment_bound(m: f64, h: &HullSpec) -> f64 {
     m * (h.length_m * h.length_m + h.max_diameter_m * h.max_diameter_m)
 }
 
-/// `[[masses]]` element i: finite, mass >= 0, position within the hull's enclosing cylinder (the
+/// `[[masses]]` element i: finite, mass >= 0, position within one hull diameter of the axis (the
 /// station is checked by `Model::new`), and an inertia a real body can have: moments >= 0 obeying
 /// the triangle inequality, a positive semi-definite tensor (a point mass or a rod is allowed: the
 /// combined inertia must be positive definite, which `Model::new` checks), none above
@@ -921,16 +921,18 @@ fn validate_component(i: usize, c: &MassComponent, h: &HullSpec) -> Result<(), S
     for (k, v) in c.position_m.iter().enumerate() {
         finite(&p(&format!("position_m[{k}]")), *v)?;
     }
-    // Both datums share the hull's axis, so the distance from it is the same in either.
+    // Both datums share the hull's axis, so the distance from it is the same in either. A gondola
+    // hangs below the envelope (the Zeppelin NT's car 8.7 m below the axis of a 7.05 m radius
+    // hull), but no part of an airship lies a whole diameter from the axis: that is a typo.
     let radial = c.position_m[1].hypot(c.position_m[2]);
-    let r_max = 0.5 * h.max_diameter_m;
+    let r_max = h.max_diameter_m;
     if radial > r_max {
         return Err(err(
             p("position_m"),
             format!(
-                "the component lies {} m from the hull's axis, outside the cylinder enclosing \
-                 the hull (radius {} m): every part of an airship (gas, envelope, gondola, \
-                 ballast) lies within it",
+                "the component lies {} m from the hull's axis, more than the hull's diameter ({} \
+                 m): every part of an airship (gas, envelope, gondola hanging below it, ballast) \
+                 lies closer",
                 show(radial),
                 show(r_max)
             ),

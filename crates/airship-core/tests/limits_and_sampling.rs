@@ -235,3 +235,52 @@ fn the_shortest_input_feature_is_the_doublet_half_period() {
     assert_eq!(plan.shortest_feature_s().map(|f| f.0), Some(1.5));
     assert_eq!(InputPlan::default().shortest_feature_s(), None);
 }
+
+#[test]
+fn applied_at_clips_thrust_to_what_the_airspeed_leaves() {
+    // The Skyship-500's ducts (7,000 N each, share 0.5) with an airspeed table: full at rest,
+    // half from 20 m/s (the table's end value, held beyond). At 20 m/s of axial airspeed each
+    // delivers at most 3,500 N, so the thrust command stops acting at 3,500 / 0.5 = 7,000 N
+    // (closed form), where the static limit is 14,000 N.
+    let mut spec = common::skyship_spec();
+    for t in &mut spec.thrusters {
+        t.thrust_vs_airspeed = Some(airship_core::vehicle::ThrustTable {
+            airspeed_m_s: vec![0.0, 20.0],
+            max_thrust_fraction: vec![1.0, 0.5],
+        });
+    }
+    let m = airship_core::Model::new(&spec).unwrap();
+    // Level flight at 20 m/s, no rotation: the axial airspeed at both ducts is 20 m/s.
+    let s = State {
+        velocity_m_s: nalgebra::Vector3::new(20.0, 0.0, 0.0),
+        ..State::rest()
+    };
+    for (cmd, want, saturated) in [(10_000.0, 7_000.0, true), (6_000.0, 6_000.0, false)] {
+        let u = Inputs {
+            thrust_n: cmd,
+            ..Default::default()
+        };
+        let (a, sat) = limits::applied_at(&m, &u, &s);
+        assert_eq!(a.thrust_n, want, "{cmd}");
+        assert_eq!(sat.thrust, saturated, "{cmd}");
+        // Exactly the raw command's forces.
+        let (d0, d1) = (m.derivative(&s, &u), m.derivative(&s, &a));
+        assert_eq!(d0.velocity, d1.velocity, "{cmd}");
+        assert_eq!(d0.omega, d1.omega, "{cmd}");
+    }
+    // Without a state the static limit applies, as before: 10,000 N is within 14,000 N.
+    let u = Inputs {
+        thrust_n: 10_000.0,
+        ..Default::default()
+    };
+    let (a, sat) = limits::applied(&m, &u);
+    assert_eq!(a.thrust_n, 10_000.0);
+    assert!(!sat.thrust);
+    // And a vehicle without tables gives the same at any state as without one.
+    let plain = common::skyship();
+    let u = Inputs {
+        thrust_n: 20_000.0,
+        ..Default::default()
+    };
+    assert_eq!(limits::applied_at(&plain, &u, &s), limits::applied(&plain, &u));
+}

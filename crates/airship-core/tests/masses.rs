@@ -376,9 +376,9 @@ fn bad_components_are_refused_naming_the_field() {
         "finite",
     );
     expect_err(
-        &edit(&|c| c[1].position_m[2] = 7.5),
+        &edit(&|c| c[1].position_m[2] = 14.5),
         "masses[1].position_m",
-        "outside the cylinder",
+        "more than the hull's diameter",
     );
     expect_err(
         &edit(&|c| c[1].position_m[0] = 40.0),

@@ -582,7 +582,7 @@ pub struct RowData {
 /// saturation flags.
 pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> RowData {
     line.clear();
-    let (a, sat) = limits::applied(m, u);
+    let (a, sat) = limits::applied_at(m, u, s);
     let ad = airship_core::aero::air_data(m, s);
     let (v, alpha, beta) = (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad);
     let (phi, theta, psi) = s.euler();
@@ -941,7 +941,7 @@ pub fn simulate_cmd(
             let mut rows = 0usize;
             let mut last = start;
             let observe = |t: f64, s: &State, u: &Inputs| {
-                sat.add(t, limits::applied(&m, u).1);
+                sat.add(t, limits::applied_at(&m, u, s).1);
                 rows += 1;
                 last = *s;
                 true

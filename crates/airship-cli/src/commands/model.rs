@@ -128,13 +128,16 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             m.lamb().k_prime,
             m.crossflow().eta
         );
-        let p3 = |p: &nalgebra::Vector3<f64>| format!("[{:.3}, {:.3}, {:.3}]", p.x, p.y, p.z);
+        let p3 = |p: &nalgebra::Vector3<f64>| {
+            format!("[{}, {}, {}]", fixed(p.x, 3), fixed(p.y, 3), fixed(p.z, 3))
+        };
+        let heaviness = fixed(m.mass_kg() - m.displaced_air_kg(), 1);
         s += &format!(
-            "mass     {:.1} kg (displaced air {:.1} kg, heaviness {:+.1} kg), CG {:?} m\n",
+            "mass     {:.1} kg (displaced air {:.1} kg, heaviness {}{heaviness} kg), CG {} m\n",
             m.mass_kg(),
             m.displaced_air_kg(),
-            m.mass_kg() - m.displaced_air_kg(),
-            m.cg_m().as_slice()
+            if heaviness.starts_with('-') { "" } else { "+" },
+            p3(&m.cg_m())
         );
         s += &format!(
             "         CG from the nose {} m (station aft, y starboard, z up)\n",
@@ -142,7 +145,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         );
         for c in m.mass_components() {
             s += &format!(
-                "         {:16} {:10.1} kg ({:5.1} %), at {} m from the CV, {} m from the nose\n",
+                "         {:20} {:10.1} kg ({:5.1} %), at {} m from the CV, {} m from the nose\n",
                 c.name,
                 c.mass_kg,
                 100.0 * c.mass_kg / m.mass_kg(),
@@ -179,9 +182,9 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         }
         for t in m.thrusters() {
             s += &format!(
-                "thruster {:10} at {:?} m ({} m from the nose), max {:.0} N, share {}\n",
+                "thruster {:10} at {} m ({} m from the nose), max {:.0} N, share {}\n",
                 t.name,
-                t.position_m.as_slice(),
+                p3(&t.position_m),
                 p3(&m.from_nose(&t.position_m)),
                 t.max_thrust_n,
                 t.share
@@ -189,9 +192,10 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         }
         for b in m.drag_bodies() {
             s += &format!(
-                "drag     {:10} at {:?} m, C_D S {} m^2\n",
+                "drag     {:10} at {} m ({} m from the nose), C_D S {} m^2\n",
                 b.name,
-                b.position_m.as_slice(),
+                p3(&b.position_m),
+                p3(&m.from_nose(&b.position_m)),
                 b.cd_area_m2
             );
         }
@@ -204,6 +208,16 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         s
     });
     Ok(())
+}
+
+/// `x` with `decimals` decimals, without the minus sign of a value that rounds to zero ("-0.0").
+fn fixed(x: f64, decimals: usize) -> String {
+    let t = format!("{x:.decimals$}");
+    if t.starts_with('-') && t[1..].chars().all(|c| c == '0' || c == '.') {
+        t[1..].to_string()
+    } else {
+        t
+    }
 }
 
 pub fn added_mass(m: &Model, as_json: bool) -> Result<(), InputError> {
@@ -246,7 +260,7 @@ pub fn forces(
     };
     // The forces are those of the commands as applied (every term clamps at its actuator);
     // both the commands and what was applied are reported, with the saturated channels.
-    let (applied, sat) = airship_core::limits::applied(m, inputs);
+    let (applied, sat) = airship_core::limits::applied_at(m, inputs, &s);
     for n in sat.names() {
         crate::warn!("warning: the {n} command is beyond what the actuators can do: it is applied at the limit (see `controls` and `saturated`)");
     }
