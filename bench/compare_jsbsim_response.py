@@ -12,7 +12,13 @@ Rows, at 12.5, 15, 20 and 25 m/s (the turn at 15 m/s only):
     electric lateral thruster from the rudder channel, as it does in flight);
   - the pitch oscillation's period and damping ratio: ours from `airship modes`; JSBSim's from a fit
     of a damped sinusoid to the pitch rate after an elevator doublet (thrust command and rudder
-    held, elevator otherwise at its trim value).
+    held, elevator otherwise at its trim value);
+  - the same turn flown: ours, scenarios/zeppelin_nt_turn.toml (trim at 15 m/s, +10 deg rudder at
+    10 s, PI speed and altitude holds, 460 s), the yaw rate fitted over the last 60 s like JSBSim's;
+  - a flight under holds: a +30 deg heading change at 15 m/s with speed, altitude and heading held,
+    300 s; ours scenarios/zeppelin_nt_holds.toml, JSBSim's with this script's holds (heading target
+    moved by 30 deg). Reported: the time to come within 1 deg of the new heading, the overshoot, the
+    largest altitude and airspeed excursions after the first 60 s, the peak yaw rate.
 
 How JSBSim's ZLT-NT is made to fly: `reset00`, then 150 ft above the ground (the car's gear is
 below the hull at 20 ft), the weigh-off ballast inertia/pointmass-weight-lbs[0] = 2500 (as the
@@ -24,11 +30,13 @@ runs that measure the free response).
 
 Usage: compare_jsbsim_response.py PATH/TO/airship [--vehicle FILE] [--json OUT]
 """
+import csv
 import json
 import math
 import os
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 from scipy.optimize import curve_fit
@@ -39,6 +47,8 @@ FT = 0.3048
 LBF = 4.4482216152605
 DT = 1.0 / 120.0
 SPEEDS = [12.5, 15.0, 20.0, 25.0]
+HEADING_STEP_DEG = 30.0
+HOLDS_DURATION_S = 300.0
 TURN_SPEED = 15.0
 TURN_RUDDER_DEG = 10.0
 RUDDER_MAX_DEG = 20.0  # JSBSim: fcs/yaw-trim-cmd-norm = 1 is 0.3491 rad of rudder
@@ -239,14 +249,44 @@ def jsb_turn():
     nt.rudder_cmd = TURN_RUDDER_DEG / RUDDER_MAX_DEG
     nt.run(340.0)
     rec = nt.run(60.0, ["attitude/psi-rad", "aero/beta-deg", "velocities/vt-fps", "attitude/phi-deg",
-                        "fcs/elevator-pos-deg", "fcs/throttle-pos-norm[3]"])
+                        "fcs/elevator-pos-deg", "fcs/throttle-pos-norm[3]", "position/h-sl-ft"])
     psi = np.unwrap(rec[:, 1])
     rate = float(np.polyfit(rec[:, 0], psi, 1)[0])
     v = float(np.mean(rec[:, 3]) * FT)
     return {"yaw_rate_deg_s": math.degrees(rate), "radius_m": v / abs(rate) if rate else None,
-            "sideslip_deg": float(np.mean(rec[:, 2])), "roll_deg": float(np.mean(rec[:, 4])),
+            "sideslip_deg": float(np.mean(rec[:, 2])), "roll_deg": float(np.mean(rec[:, 4])), "airspeed_m_s": v,
             "thrust_n": nt.thrust_n(), "elevator_deg": float(np.mean(rec[:, 5])),
-            "lateral_thruster_throttle": float(np.mean(rec[:, 6]))}
+            "lateral_thruster_throttle": float(np.mean(rec[:, 6])),
+            "sink_rate_m_s": -float(np.polyfit(rec[:, 0], rec[:, 7] * FT, 1)[0])}
+
+
+def holds_metrics(t, psi_deg, h_m, v_m_s, r_deg_s, target_deg, speed):
+    """The heading change's figures, from the records of either simulator (t from the change, h
+    from the held altitude, psi from the heading before the change)."""
+    err = np.abs(psi_deg - target_deg)
+    within = np.nonzero(err > 1.0)[0]
+    settle = float(t[within[-1] + 1]) if len(within) and within[-1] + 1 < len(t) else (0.0 if not len(within) else None)
+    late = t >= 60.0
+    return {"time_to_within_1deg_s": settle,
+            "overshoot_deg": float(max(0.0, np.max(psi_deg - target_deg))),
+            "heading_error_end_deg": float(psi_deg[-1] - target_deg),
+            "altitude_excursion_m": float(np.max(np.abs(h_m[late]))),
+            "speed_excursion_pct": float(100 * np.max(np.abs(v_m_s[late] - speed)) / speed),
+            "peak_yaw_rate_deg_s": float(np.max(np.abs(r_deg_s)))}
+
+
+def jsb_holds():
+    """Held straight flight at 15 m/s, then the heading target moved by HEADING_STEP_DEG."""
+    nt = NT(TURN_SPEED)
+    nt.run(120.0)
+    psi0 = nt.psi_ref
+    nt.psi_ref = psi0 + math.radians(HEADING_STEP_DEG)
+    rec = nt.run(HOLDS_DURATION_S, ["attitude/psi-rad", "position/h-sl-ft", "velocities/vt-fps", "velocities/r-rad_sec"])
+    t = rec[:, 0] - rec[0, 0]
+    psi = np.degrees(np.unwrap(rec[:, 1]) - psi0)
+    h = rec[:, 2] * FT
+    return holds_metrics(t, psi, h - nt.h_ref, rec[:, 3] * FT, np.degrees(rec[:, 4]),
+                         HEADING_STEP_DEG, TURN_SPEED)
 
 
 # ---------------------------------------------------------------- ours ------------------------
@@ -256,6 +296,44 @@ def ours(*args):
     if p.returncode not in (0, 3):
         sys.exit(f"airship {' '.join(args)} failed ({p.returncode}): {p.stderr.strip()}")
     return json.loads(p.stdout), p.stderr.strip()
+
+
+def ours_flown(scenario):
+    """Fly a shipped scenario with --vehicle's file in place of its own; the named columns of its
+    time_history.csv."""
+    text = open(os.path.join(ROOT, "scenarios", scenario)).read()
+    lines = [f"vehicle = {json.dumps(os.path.abspath(VEHICLE))}" if l.startswith("vehicle =") else l
+             for l in text.splitlines()]
+    with tempfile.TemporaryDirectory() as d:
+        sc = os.path.join(d, scenario)
+        with open(sc, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        out = os.path.join(d, "out")
+        p = subprocess.run([AIRSHIP, "simulate", sc, "--out", out], capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"airship simulate {scenario} failed ({p.returncode}): {p.stderr.strip()}")
+        with open(os.path.join(out, "time_history.csv")) as f:
+            rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def ours_turn_flown():
+    c = ours_flown("zeppelin_nt_turn.toml")
+    last = c["time_s"] >= c["time_s"][-1] - 60.0
+    rate = float(np.polyfit(c["time_s"][last], np.unwrap(np.radians(c["psi_deg"][last])), 1)[0])
+    v = float(np.mean(c["airspeed_m_s"][last]))
+    mean = lambda k: float(np.mean(c[k][last]))
+    return {"yaw_rate_deg_s": math.degrees(rate), "radius_m": v / abs(rate) if rate else None,
+            "sideslip_deg": mean("beta_deg"), "roll_deg": mean("phi_deg"), "airspeed_m_s": v,
+            "thrust_n": mean("thrust_n"), "elevator_deg": mean("elevator_deg"),
+            "sink_rate_m_s": float(np.polyfit(c["time_s"][last], c["down_m"][last], 1)[0]),
+            "saturated": sorted({int(x) for x in c["saturated"][last]})}
+
+
+def ours_holds():
+    c = ours_flown("zeppelin_nt_holds.toml")
+    return holds_metrics(c["time_s"], np.degrees(np.unwrap(np.radians(c["psi_deg"]))), -c["down_m"],
+                         c["airspeed_m_s"], c["r_deg_s"], HEADING_STEP_DEG, TURN_SPEED)
 
 
 def ours_all():
@@ -281,13 +359,23 @@ def ours_all():
     out["turn"] = {"yaw_rate_deg_s": d["yaw_rate_deg_s"][0], "radius_m": d["turn_radius_m"][0],
                    "sideslip_deg": d["sideslip_deg"][0], "roll_deg": d["roll_deg"][0], "thrust_n": d["thrust_n"][0],
                    "elevator_deg": d["elevator_deg"][0], "trim_aids": d["trim_aids"][0] if d["trim_aids"] else {}}
+    out["turn_flown"] = ours_turn_flown()
+    out["holds"] = ours_holds()
     return out
 
 
 # ---------------------------------------------------------------- table -----------------------
 
+def sat_names(bits):
+    """The saturated channels of the time history's `saturated` bit flags (limits::Saturation)."""
+    return "+".join(n for i, n in enumerate(["elevator", "rudder", "aileron", "flap", "thrust", "vectoring"]) if bits >> i & 1)
+
+
 def fmt(x, nd=2):
-    return "-" if x is None else f"{x:.{nd}f}"
+    if x is None:
+        return "-"
+    t = f"{x:.{nd}f}"
+    return t[1:] if t.startswith("-") and float(t) == 0.0 else t  # no "-0.00"
 
 
 def main():
@@ -299,6 +387,7 @@ def main():
         nt2, _ = jsb_level(v)
         jsb["pitch"][v] = jsb_pitch(nt2)
     jsb["turn"] = jsb_turn()
+    jsb["holds"] = jsb_holds()
     us = ours_all()
 
     rows = []
@@ -315,13 +404,32 @@ def main():
                      f"{fmt(y['lambda_1_s'], 3)} (yaw rate after 60 s at zero rudder: {y['yaw_rate_after_60s_deg_s']:+.2f} deg/s)"))
     t_us, t_j = us["turn"], jsb["turn"]
     aids = ", ".join(f"{k} {v:.0f}" for k, v in t_us["trim_aids"].items())
-    rows.append((f"turn +{TURN_RUDDER_DEG:g} deg rudder @ {TURN_SPEED:g} m/s: yaw rate, deg/s",
+    rows.append((f"turn +{TURN_RUDDER_DEG:g} deg rudder @ {TURN_SPEED:g} m/s (ours solved by `airship turn`, JSBSim flown): yaw rate, deg/s",
                  fmt(t_us["yaw_rate_deg_s"]) + (f" (with trim aids: {aids})" if aids else ""), fmt(t_j["yaw_rate_deg_s"])))
     rows.append(("  turn radius, m", fmt(t_us["radius_m"], 0), fmt(t_j["radius_m"], 0)))
     rows.append(("  turn sideslip, deg", fmt(t_us["sideslip_deg"], 1), fmt(t_j["sideslip_deg"], 1)))
     rows.append(("  turn roll, deg", fmt(t_us["roll_deg"], 1), fmt(t_j["roll_deg"], 1)))
     rows.append(("  turn thrust, N", fmt(t_us["thrust_n"], 0), fmt(t_j["thrust_n"], 0)))
     rows.append(("  turn elevator, deg", fmt(t_us["elevator_deg"], 1), fmt(t_j["elevator_deg"], 1)))
+    f_us = us["turn_flown"]
+    rows.append((f"turn +{TURN_RUDDER_DEG:g} deg rudder @ {TURN_SPEED:g} m/s, both flown with speed and altitude held: yaw rate, deg/s",
+                 fmt(f_us["yaw_rate_deg_s"]), fmt(t_j["yaw_rate_deg_s"])))
+    rows.append(("  flown turn radius, m", fmt(f_us["radius_m"], 0), fmt(t_j["radius_m"], 0)))
+    rows.append(("  flown turn sideslip, deg", fmt(f_us["sideslip_deg"], 1), fmt(t_j["sideslip_deg"], 1)))
+    rows.append(("  flown turn roll, deg", fmt(f_us["roll_deg"], 1), fmt(t_j["roll_deg"], 1)))
+    rows.append(("  flown turn airspeed, m/s", fmt(f_us["airspeed_m_s"], 1), fmt(t_j["airspeed_m_s"], 1)))
+    sat = f" (saturated: {', '.join(sat_names(b) for b in f_us['saturated'] if b) or 'none'})"
+    rows.append(("  flown turn thrust, N", fmt(f_us["thrust_n"], 0) + sat, fmt(t_j["thrust_n"], 0)))
+    rows.append(("  flown turn elevator, deg", fmt(f_us["elevator_deg"], 1), fmt(t_j["elevator_deg"], 1)))
+    rows.append(("  flown turn sink rate, m/s", fmt(f_us["sink_rate_m_s"], 2), fmt(t_j["sink_rate_m_s"], 2)))
+    h_us, h_j = us["holds"], jsb["holds"]
+    lab = f"heading +{HEADING_STEP_DEG:g} deg under speed, altitude, heading holds @ {TURN_SPEED:g} m/s"
+    rows.append((f"{lab}: time to within 1 deg, s", fmt(h_us["time_to_within_1deg_s"], 0), fmt(h_j["time_to_within_1deg_s"], 0)))
+    rows.append(("  heading overshoot, deg", fmt(h_us["overshoot_deg"], 1), fmt(h_j["overshoot_deg"], 1)))
+    rows.append((f"  heading error after {HOLDS_DURATION_S:g} s, deg", fmt(h_us["heading_error_end_deg"], 2), fmt(h_j["heading_error_end_deg"], 2)))
+    rows.append(("  peak yaw rate, deg/s", fmt(h_us["peak_yaw_rate_deg_s"], 2), fmt(h_j["peak_yaw_rate_deg_s"], 2)))
+    rows.append(("  largest altitude excursion after 60 s, m", fmt(h_us["altitude_excursion_m"], 2), fmt(h_j["altitude_excursion_m"], 2)))
+    rows.append(("  largest airspeed excursion after 60 s, %", fmt(h_us["speed_excursion_pct"], 2), fmt(h_j["speed_excursion_pct"], 2)))
     for v in SPEEDS:
         rows.append((f"pitch oscillation period, s @ {v:g} m/s", fmt(us["modes"][v]["period_s"], 1), fmt(jsb["pitch"][v]["period_s"], 1)))
     for v in SPEEDS:

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Side-by-side flight response of JSBSim's Zeppelin NT (ZLT-NT) and our vehicles/zeppelin_nt.toml:
-# level thrust and incidence, yaw divergence, the +10 deg rudder turn, the pitch oscillation (see
+# level thrust and incidence, yaw divergence, the +10 deg rudder turn (solved and flown), a heading
+# change under speed, altitude and heading holds, the pitch oscillation (see
 # docs/zeppelin-nt.md). Creates a local virtual environment with `jsbsim`, `numpy` and `scipy`,
 # builds `airship` in release mode, then runs bench/compare_jsbsim_response.py. Extra arguments
 # (e.g. --json OUT) are passed on.

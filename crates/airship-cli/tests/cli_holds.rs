@@ -334,7 +334,12 @@ fn zeppelin_nt_flies_under_speed_altitude_and_heading_holds() {
     let out = d.path().join("o");
     let (c, _, e) = airship_in(
         &scenarios_dir(),
-        &["simulate", "zeppelin_nt_holds.toml", "--out", out.to_str().unwrap()],
+        &[
+            "simulate",
+            "zeppelin_nt_holds.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ],
     );
     assert_eq!(c, 0, "{e}");
     let r = rows(
@@ -363,14 +368,22 @@ fn zeppelin_nt_turns_the_rudders_way_when_flown() {
     let out = d.path().join("o");
     let v = json_in(
         &scenarios_dir(),
-        &["simulate", "zeppelin_nt_turn.toml", "--out", out.to_str().unwrap(), "--json"],
+        &[
+            "simulate",
+            "zeppelin_nt_turn.toml",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ],
     );
     assert_eq!(v["scenario"], "zeppelin_nt_turn");
     let r = rows(&out, &["time_s", "r_deg_s"]);
     let last: Vec<f64> = r.iter().filter(|x| x[0] >= 400.0).map(|x| x[1]).collect();
     let (lo, hi) = last
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     assert!(hi < -1.0, "turns left: {lo}..{hi}");
     assert!(hi - lo < 0.1, "steady: {lo}..{hi}");
 }

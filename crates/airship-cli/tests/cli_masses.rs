@@ -232,7 +232,10 @@ fn vehicle_text_rounds_the_cg_and_prints_no_negative_zero() {
     let line = out.lines().find(|l| l.starts_with("mass ")).unwrap();
     assert!(line.contains("heaviness +0.0 kg"), "{line}");
     // Nor in the positions (the thrusters' y = -2.4 m is not a negative zero).
-    for l in out.lines().filter(|l| l.starts_with("thruster") || l.contains(" m from the nose")) {
+    for l in out
+        .lines()
+        .filter(|l| l.starts_with("thruster") || l.contains(" m from the nose"))
+    {
         assert!(!l.contains("-0.000"), "{l}");
     }
 }

@@ -6,9 +6,9 @@
 
 use crate::eom::{Inputs, State};
 use crate::model::Model;
+use crate::terms::control_surface::SurfaceCommands;
 use crate::terms::thrust::Thruster;
 use crate::terms::AirMotion;
-use crate::terms::control_surface::SurfaceCommands;
 use crate::trim::{self, TrimVar};
 
 /// Which channels are at a limit for a command (true = the command asks for more than the

@@ -282,5 +282,8 @@ fn applied_at_clips_thrust_to_what_the_airspeed_leaves() {
         thrust_n: 20_000.0,
         ..Default::default()
     };
-    assert_eq!(limits::applied_at(&plain, &u, &s), limits::applied(&plain, &u));
+    assert_eq!(
+        limits::applied_at(&plain, &u, &s),
+        limits::applied(&plain, &u)
+    );
 }

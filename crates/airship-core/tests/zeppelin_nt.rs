@@ -84,7 +84,12 @@ fn zeppelin_nt_from_components_agrees_with_the_hand_summed_mass() {
     // kg m^2 and 1e-8 m; the rest is rounding).
     let (a, b) = (nt(), nt_lumped());
     assert!((a.mass_kg() - b.mass_kg()).abs() < 1e-9 * b.mass_kg());
-    assert!((a.cg_m() - b.cg_m()).norm() < 1e-8, "{} {}", a.cg_m(), b.cg_m());
+    assert!(
+        (a.cg_m() - b.cg_m()).norm() < 1e-8,
+        "{} {}",
+        a.cg_m(),
+        b.cg_m()
+    );
     let (ja, jb) = (a.inertia_cv(), b.inertia_cv());
     assert!((ja - jb).amax() < 1e-9 * jb.amax(), "{ja} {jb}");
     // And they fly alike: the trim at 15 m/s agrees to the trim's own accuracy (1e-6 relative on
@@ -112,7 +117,10 @@ fn zeppelin_nt_trims_at_its_cruise_speeds_on_its_controls() {
         assert!(t.inputs.elevator_rad.abs() < 20f64.to_radians(), "{v}");
         let q = 0.5 * m.air_density_kg_m3() * v * v;
         let ratio = t.inputs.thrust_n / (q * s_drag);
-        assert!((1.0..1.12).contains(&ratio), "{v} m/s: thrust / drag {ratio}");
+        assert!(
+            (1.0..1.12).contains(&ratio),
+            "{v} m/s: thrust / drag {ratio}"
+        );
         let available: f64 = m
             .thrusters()
             .iter()
@@ -154,7 +162,11 @@ fn zeppelin_nt_mixing_is_derived_for_its_inverted_y() {
     };
     let (a, sat) = limits::applied(&m, &u);
     assert!(sat.elevator);
-    assert!((a.elevator_rad + 20f64.to_radians()).abs() < 1e-12, "{}", a.elevator_rad);
+    assert!(
+        (a.elevator_rad + 20f64.to_radians()).abs() < 1e-12,
+        "{}",
+        a.elevator_rad
+    );
 }
 
 #[test]
@@ -167,9 +179,8 @@ fn zeppelin_nt_holds_close_a_stable_loop() {
     let m = nt();
     let t = trim::trim(&m, &TrimRequest::level(&m, 15.0)).unwrap();
     let lm = linear::linearize(&m, &t, linear::RELATIVE_STEP);
-    let max_re = |e: &[nalgebra::Complex<f64>]| {
-        e.iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max)
-    };
+    let max_re =
+        |e: &[nalgebra::Complex<f64>]| e.iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
     let open = closed_loop_eigenvalues(&lm, None, None, None).unwrap();
     assert!(max_re(&open) > 0.01, "{open:?}");
     let speed = SpeedPi {
