@@ -380,6 +380,17 @@ fn bad_components_are_refused_naming_the_field() {
         "masses[1].position_m",
         "more than the hull's diameter",
     );
+    // A gondola may hang below the hull (the Skyship-500's radius is 7 m: 10 m below the axis is
+    // accepted), but the whole ship's CG must lie within it: everything 10 m below puts it there.
+    assert!(Model::new(&edit(&|c| c[1].position_m[2] = 10.0)).is_ok());
+    expect_err(
+        &edit(&|c| {
+            c[0].position_m[2] = 10.0;
+            c[1].position_m[2] = 10.0;
+        }),
+        "masses",
+        "the components' CG lies 10 m from the hull's axis, outside the hull",
+    );
     expect_err(
         &edit(&|c| c[1].position_m[0] = 40.0),
         "masses[1].position_m[0]",
