@@ -629,7 +629,7 @@ const ROW_CAPACITY: usize = 160;
 /// The numbers of one time-history row, in the columns of [`csv_header`], appended to `vals`
 /// (the `saturated` flags as a float); what [`csv_row`] formats.
 pub fn row_values(m: &Model, t: f64, s: &State, u: &Inputs, vals: &mut Vec<f64>) -> RowData {
-    let (a, sat) = limits::applied(m, u);
+    let (a, sat) = limits::applied_at(m, u, s);
     let ad = airship_core::aero::air_data(m, s);
     let (v, alpha, beta) = (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad);
     let (phi, theta, psi) = s.euler();
@@ -974,7 +974,7 @@ pub fn simulate_cmd(
             let mut rows = 0usize;
             let mut last = start;
             let observe = |t: f64, s: &State, u: &Inputs| {
-                sat.add(t, limits::applied(&m, u).1);
+                sat.add(t, limits::applied_at(&m, u, s).1);
                 rows += 1;
                 last = *s;
                 true
