@@ -320,13 +320,7 @@ mod tests {
             name: "v.toml".into(),
             text: "name = \"x\"\n[mass]\ntotal_kg = -1\n".into(),
         };
-        let e = spec_error(
-            &src,
-            &SpecError {
-                field: "mass.total_kg".into(),
-                message: "must be positive".into(),
-            },
-        );
+        let e = spec_error(&src, &SpecError::new("mass.total_kg", "must be positive"));
         let l = locate_message(&e.0, &["other.toml", "v.toml"]);
         assert_eq!(l.file.as_deref(), Some("v.toml"));
         assert_eq!(l.line, Some(3));

@@ -438,6 +438,16 @@ pub struct SpecError {
     pub message: String,
 }
 
+impl SpecError {
+    /// A problem with a field (its dotted path) of a vehicle description.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> SpecError {
+        SpecError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
 impl std::fmt::Display for SpecError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "field `{}`: {}", self.field, self.message)

@@ -320,7 +320,10 @@ pub fn forces(
     as_json: bool,
 ) -> Result<(), InputError> {
     let state = forces_state(m, speed, alpha_deg, beta_deg);
-    for n in airship_core::limits::applied_at(m, inputs, &state).1.names() {
+    for n in airship_core::limits::applied_at(m, inputs, &state)
+        .1
+        .names()
+    {
         crate::warn!("warning: the {n} command is beyond what the actuators can do: it is applied at the limit (see `controls` and `saturated`)");
     }
     let v = forces_json(m, speed, alpha_deg, beta_deg, inputs)?;
