@@ -23,6 +23,7 @@ use crate::model::Model;
 use crate::terms::added_mass::Blocks;
 use crate::terms::control_surface::{Flap, FlapCoefficients, SurfaceCommands};
 use crate::terms::fin_normal::{FinBatch, FinFlow};
+use crate::terms::hull_viscous::PANELS;
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
 use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
@@ -489,7 +490,23 @@ impl Model {
             }
             sink.add(Term::AddedMassWind, w);
         }
-        sink.add(Term::HullViscous, self.crossflow.eval(rho, &air));
+        let uniform = env.is_uniform();
+        let hull_viscous = if uniform {
+            self.crossflow.eval(rho, &air)
+        } else {
+            // The crossflow region's panels each see the air where they are.
+            let panels = &self.crossflow.stations(&air).panels;
+            let mut rho_p = [rho; PANELS];
+            let mut dw = [Vector3::zeros(); PANELS];
+            for ((x, r), d) in panels.x_m.iter().zip(&mut rho_p).zip(&mut dw) {
+                let p = s.position_ned_m + s.attitude.transform_vector(&Vector3::new(*x, 0.0, 0.0));
+                let here = env.air(&p, t);
+                *r = here.density_kg_m3;
+                *d = to_body(&(here.wind_ned_m_s - cv.wind_ned_m_s));
+            }
+            self.crossflow.eval_panels(&rho_p, &dw, &air)
+        };
+        sink.add(Term::HullViscous, hull_viscous);
         sink.add(
             Term::AxialDragHull,
             axial_drag::hull(rho, self.hull_axial_cd_area_m2, air.v_air.x),
@@ -500,7 +517,6 @@ impl Model {
             sink.add(Term::Thrust, self.state_thrust_wrench(u, &air));
         }
         sink.add(Term::External, u.external);
-        let uniform = env.is_uniform();
         // Flows first, a few fins at a time: their arctangents are independent and overlap. The
         // terms that do not need the incidence go in before those that do.
         for (fins, batch) in self.fins.chunks(FinBatch::LANES).zip(&self.fin_batches) {

@@ -27,6 +27,7 @@ pub(crate) mod quad;
 pub mod sim;
 pub mod terms;
 pub mod trim;
+pub mod turbulence;
 pub mod vehicle;
 
 pub use environment::{AirSample, Environment, SteadyAir};

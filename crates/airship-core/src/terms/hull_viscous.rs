@@ -36,6 +36,27 @@ pub struct CrossflowStations {
     pub int_2r: f64,
     /// A_x = int 2R x deps (m^3), x body x, over the same part.
     pub int_2r_x: f64,
+    /// The same region cut into [`PANELS`] equal panels, for air that is not uniform.
+    pub panels: CrossflowPanels,
+}
+
+/// Number of panels the crossflow region is cut into when the wind differs along the hull.
+pub const PANELS: usize = 4;
+
+/// The crossflow region in equal panels: each panel's share of B, B_x, A, A_x (summing to the
+/// whole, on the same quadrature nodes) and the body x of its middle, where the wind is sampled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossflowPanels {
+    /// Body x of each panel's middle (m).
+    pub x_m: [f64; PANELS],
+    /// Each panel's int dS/deps deps (m^2).
+    pub int_ds: [f64; PANELS],
+    /// Each panel's int dS/deps x deps (m^3).
+    pub int_ds_x: [f64; PANELS],
+    /// Each panel's int 2R deps (m^2).
+    pub int_2r: [f64; PANELS],
+    /// Each panel's int 2R x deps (m^3).
+    pub int_2r_x: [f64; PANELS],
 }
 
 impl CrossflowStations {
@@ -45,7 +66,24 @@ impl CrossflowStations {
         let l = hull.length_m;
         let eps0 = (0.378 * l + 0.527 * hull.eps1_m).min(l);
         let n = 400;
+        let h = (l - eps0) / PANELS as f64;
+        let ends = |j: usize| (eps0 + j as f64 * h, eps0 + (j + 1) as f64 * h);
+        let k = n / PANELS;
+        let panels = CrossflowPanels {
+            x_m: std::array::from_fn(|j| hull.x_of(eps0 + (j as f64 + 0.5) * h)),
+            int_ds: std::array::from_fn(|j| hull.area(ends(j).1) - hull.area(ends(j).0)),
+            int_ds_x: std::array::from_fn(|j| {
+                quad::integrate(ends(j).0, ends(j).1, k, |e| hull.area_slope(e) * hull.x_of(e))
+            }),
+            int_2r: std::array::from_fn(|j| {
+                quad::integrate(ends(j).0, ends(j).1, k, |e| 2.0 * hull.radius(e))
+            }),
+            int_2r_x: std::array::from_fn(|j| {
+                quad::integrate(ends(j).0, ends(j).1, k, |e| 2.0 * hull.radius(e) * hull.x_of(e))
+            }),
+        };
         CrossflowStations {
+            panels,
             eps0_m: eps0,
             x0_m: hull.x_of(eps0),
             int_ds: hull.area(l) - hull.area(eps0),
@@ -68,6 +106,13 @@ impl CrossflowStations {
             int_ds_x: m.int_ds_x,
             int_2r: m.int_2r,
             int_2r_x: -m.int_2r_x,
+            panels: CrossflowPanels {
+                x_m: m.panels.x_m.map(|x| -x),
+                int_ds: m.panels.int_ds.map(|v| -v),
+                int_ds_x: m.panels.int_ds_x,
+                int_2r: m.panels.int_2r,
+                int_2r_x: m.panels.int_2r_x.map(|v| -v),
+            },
         }
     }
 }
@@ -113,16 +158,59 @@ impl CrossflowGeometry {
         a + b
     }
 
+    /// The construction the axial flow picks: the paper's for u >= 0, the mirrored one for u < 0.
+    #[inline]
+    pub fn stations(&self, air: &AirMotion) -> &CrossflowStations {
+        if air.v_air.x < 0.0 {
+            &self.reverse
+        } else {
+            &self.forward
+        }
+    }
+
+    /// The full term in air that differs along the hull: the crossflow region in [`PANELS`]
+    /// panels, each with its own density and wind. `wind_change_body[j]` is the wind at panel j
+    /// minus the wind at the CV (body axes): the panel's local velocity is the paper's velocity
+    /// at eps0 less that change (the rotation's part stays the one at eps0, as in Eq. 12), so
+    /// with the same wind everywhere the panels sum to [`CrossflowGeometry::eval`].
+    #[inline]
+    pub fn eval_panels(
+        &self,
+        rho: &[f64; PANELS],
+        wind_change_body: &[Vector3<f64>; PANELS],
+        air: &AirMotion,
+    ) -> Wrench {
+        let st = self.stations(air);
+        let vl = air.at(&Vector3::new(st.x0_m, 0.0, 0.0));
+        let p = &st.panels;
+        let mut f = Vector3::zeros();
+        let mut m = Vector3::zeros();
+        for j in 0..PANELS {
+            let v_loc = vl - wind_change_body[j];
+            let (u, v, w) = (v_loc.x, v_loc.y, v_loc.z);
+            let c = (v * v + w * w).sqrt();
+            let r = rho[j];
+            let pot = -r * u * self.k2_minus_k1;
+            let visc = 0.5 * r * c * self.eta * self.cdc;
+            let fk = pot * p.int_ds[j] + visc * p.int_2r[j];
+            let mk = pot * p.int_ds_x[j] + visc * p.int_2r_x[j];
+            f.y -= fk * v;
+            f.z -= fk * w;
+            m.y += mk * w;
+            m.z -= mk * v;
+        }
+        Wrench {
+            force: f,
+            moment: m,
+        }
+    }
+
     /// (potential-flow removal, viscous crossflow) parts, separately. The axial velocity is the
     /// same at every point of the centreline, so its sign picks the construction; at u = 0 (pure
     /// crossflow) the paper's is used.
     #[inline]
     pub fn parts(&self, rho: f64, air: &AirMotion) -> (Wrench, Wrench) {
-        let st = if air.v_air.x < 0.0 {
-            &self.reverse
-        } else {
-            &self.forward
-        };
+        let st = self.stations(air);
         let vl = air.at(&Vector3::new(st.x0_m, 0.0, 0.0));
         let (u, v, w) = (vl.x, vl.y, vl.z);
         let c = (v * v + w * w).sqrt();
