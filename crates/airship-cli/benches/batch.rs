@@ -22,6 +22,7 @@ fn benches(c: &mut Criterion) {
                     0.025 * (1.0 + 0.01 * i as f64),
                 ),
             ],
+            seed: None,
         })
         .collect();
     let scs = vec![sc];

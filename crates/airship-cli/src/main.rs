@@ -90,7 +90,9 @@ enum Command {
     /// every force term, then the raw commands and a saturation column) and
     /// DIR/response.svg/.png. A scenario with [turn_sweep] gives the steady-turn table instead
     /// (DIR/turn_sweep.csv/.svg/.png with --out). SCENARIO is a file or a built-in name
-    /// (elevator_doublet, rudder_step, steady_turns, lotte_release).
+    /// (elevator_doublet, rudder_step, steady_turns, lotte_release, moderate_turbulence). A
+    /// scenario's [turbulence], [[gusts]] and [wind_profile] fly it through a frozen turbulence
+    /// field, discrete gusts and shear (the CSV then ends with the wind at the CV).
     Simulate {
         scenario: Option<String>,
         /// Output directory (nothing is written without it).

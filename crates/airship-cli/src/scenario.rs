@@ -2,13 +2,18 @@
 //! See docs/scenario-file.md for every field.
 
 use crate::input::{self, InputError, Source};
+use airship_core::atmosphere::Atmosphere;
+use airship_core::turbulence::{
+    self, Gust, Intensity, SpectrumModel, TurbulenceSpec, TurbulentAir, WindField, WindProfile,
+};
+use airship_core::{Model, VehicleSpec};
 use airship_core::autopilot::{AltitudeHold, Autopilot, HeadingHold, SpeedPi};
 use airship_core::sim::{Command, InputPlan, Integrator, Schedule, Shape, Signal, SpeedHold};
 use airship_core::trim::{AidAxis, TrimVar};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
+pub const BUILTIN_SCENARIOS: [(&str, &str); 5] = [
     (
         "elevator_doublet",
         include_str!("../../../scenarios/elevator_doublet.toml"),
@@ -24,6 +29,10 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
     (
         "lotte_release",
         include_str!("../../../scenarios/lotte_release.toml"),
+    ),
+    (
+        "moderate_turbulence",
+        include_str!("../../../scenarios/moderate_turbulence.toml"),
     ),
 ];
 
@@ -57,6 +66,77 @@ pub struct ScenarioSpec {
     pub altitude_hold: Option<AltitudeHoldSpec>,
     pub heading_hold: Option<HeadingHoldSpec>,
     pub turn_sweep: Option<TurnSweepSpec>,
+    /// Continuous turbulence (docs/scenario-file.md, "Turbulence, gusts and shear").
+    pub turbulence: Option<TurbulenceToml>,
+    /// Discrete 1 - cos gusts.
+    #[serde(default)]
+    pub gusts: Vec<GustToml>,
+    /// The steady wind's variation with height.
+    pub wind_profile: Option<WindProfileToml>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModelName {
+    Dryden,
+    VonKarman,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntensityName {
+    Light,
+    Moderate,
+    Severe,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceToml {
+    pub model: TurbulenceModelName,
+    pub intensity: Option<IntensityName>,
+    /// σ of all three components (m/s), instead of `intensity`.
+    pub sigma_m_s: Option<f64>,
+    #[serde(default)]
+    pub seed: u64,
+    /// Altitude (m) of the scales and intensities; default the starting altitude.
+    pub altitude_m: Option<f64>,
+    /// One scale length for all three components (m), instead of the standard's.
+    pub scale_length_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustToml {
+    pub direction_ned: [f64; 3],
+    pub amplitude_m_s: f64,
+    pub length_m: f64,
+    pub start_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WindProfileToml {
+    Power {
+        exponent: f64,
+        reference_height_m: f64,
+    },
+    Log {
+        roughness_length_m: f64,
+        reference_height_m: f64,
+    },
+}
+
+/// The air of a scenario beyond the vehicle's steady wind, checked: what
+/// [`Scenario::environment`] builds the core's [`TurbulentAir`] from.
+#[derive(Debug, Clone)]
+pub struct AirSpec {
+    pub turbulence: Option<TurbulenceSpec>,
+    pub reference_altitude_m: f64,
+    pub gusts: Vec<Gust>,
+    pub profile: Option<WindProfile>,
+    /// Height (m) the flight starts at (the trim starts at the NED origin).
+    pub start_altitude_m: f64,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, clap::ValueEnum)]
@@ -286,6 +366,10 @@ pub struct Scenario {
     pub start: Start,
     /// Holds given with the keys of the autopilot (integral speed gain, altitude, heading).
     pub holds: Holds,
+    /// Turbulence, gusts and shear, if the scenario has any.
+    pub air: Option<AirSpec>,
+    /// The scenario file, for messages about its fields.
+    pub source: Source,
 }
 
 impl Scenario {
@@ -302,6 +386,246 @@ impl Scenario {
     pub fn autopilot(&self, start: &airship_core::State) -> Option<Autopilot> {
         self.holds.autopilot(&self.plan, start)
     }
+
+    /// Apply the scenario's wind to a vehicle spec: its `wind_ned_m_s` override, then, with a
+    /// `[wind_profile]`, the profile's value at the starting height (what the trim and the
+    /// model's own steady air see). Returns the steady wind before the profile: the profile's
+    /// reference wind.
+    pub fn apply_wind(&self, spec: &mut VehicleSpec) -> [f64; 3] {
+        if let Some(w) = self.spec.wind_ned_m_s {
+            spec.environment.wind_ned_m_s = w;
+        }
+        let w = spec.environment.wind_ned_m_s;
+        if let Some(p) = self.air.as_ref().and_then(|a| a.profile) {
+            let f = p.factor(self.air.as_ref().map_or(0.0, |a| a.start_altitude_m)).0;
+            spec.environment.wind_ned_m_s = w.map(|x| x * f);
+        }
+        w
+    }
+
+    /// The scenario's air for a flight of `m` from `start` (None: the model's steady air, as
+    /// before); `wind_ned_m_s` is the reference wind [`Scenario::apply_wind`] returned and
+    /// `seed` replaces the turbulence's.
+    pub fn environment(
+        &self,
+        m: &Model,
+        wind_ned_m_s: [f64; 3],
+        start: &airship_core::State,
+        seed: Option<u64>,
+    ) -> Result<Option<TurbulentAir>, InputError> {
+        let Some(a) = &self.air else {
+            return Ok(None);
+        };
+        let mut turbulence = a.turbulence;
+        if let (Some(t), Some(s)) = (turbulence.as_mut(), seed) {
+            t.seed = s;
+        }
+        let field = WindField {
+            atmosphere: Atmosphere::Fixed {
+                density_kg_m3: m.air_density_kg_m3(),
+            },
+            wind_ned_m_s: nalgebra::Vector3::from(wind_ned_m_s),
+            profile: a.profile,
+            turbulence,
+            reference_altitude_m: a.reference_altitude_m,
+            gusts: a.gusts.clone(),
+        };
+        TurbulentAir::new(&field, start, m.hull().length_m)
+            .map(Some)
+            .map_err(|e| err(&self.source, &e.field, e.message))
+    }
+}
+
+/// The `[turbulence]`, `[[gusts]]` and `[wind_profile]` blocks, checked.
+fn air_spec(
+    src: &Source,
+    spec: &ScenarioSpec,
+    start: &Start,
+) -> Result<Option<AirSpec>, InputError> {
+    if spec.turbulence.is_none() && spec.gusts.is_empty() && spec.wind_profile.is_none() {
+        return Ok(None);
+    }
+    let start_altitude_m = match start {
+        Start::Trim { .. } => 0.0,
+        Start::Initial { state, .. } => -state.position_ned_m.z,
+    };
+    let mut reference_altitude_m = start_altitude_m;
+    let turbulence = match &spec.turbulence {
+        None => None,
+        Some(t) => {
+            let model = match t.model {
+                TurbulenceModelName::Dryden => SpectrumModel::Dryden,
+                TurbulenceModelName::VonKarman => SpectrumModel::VonKarman,
+            };
+            if let Some(h) = t.altitude_m {
+                reference_altitude_m = finite(src, "turbulence.altitude_m", h)?;
+            }
+            let top = 80_000.0 * 0.3048;
+            if !(turbulence::MIN_ALTITUDE_M..=top).contains(&reference_altitude_m) {
+                let f = "turbulence.altitude_m";
+                let why = format!(
+                    "the standard's scales and intensities hold from 10 ft ({:.3} m) to 80 000 ft ({top:.0} m)",
+                    turbulence::MIN_ALTITUDE_M
+                );
+                return Err(err(
+                    src,
+                    f,
+                    match t.altitude_m {
+                        Some(h) => format!("{h} m is outside them: {why}"),
+                        None => format!(
+                            "missing, and the flight starts at {reference_altitude_m} m                              (a [trim] starts at the NED origin): {why}; give altitude_m"
+                        ),
+                    },
+                ));
+            }
+            let intensity = match t.intensity {
+                None => None,
+                Some(IntensityName::Light) => Some(Intensity::Light),
+                Some(IntensityName::Moderate) => Some(Intensity::Moderate),
+                Some(IntensityName::Severe) => Some(Intensity::Severe),
+            };
+            let mut scales = turbulence::mil_scales(
+                model,
+                intensity.unwrap_or(Intensity::Moderate),
+                reference_altitude_m,
+            )
+            .expect("altitude checked above");
+            match (intensity, t.sigma_m_s) {
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        src,
+                        "turbulence.sigma_m_s",
+                        "give either intensity or sigma_m_s, not both",
+                    ))
+                }
+                (None, None) => {
+                    return Err(err(
+                        src,
+                        "turbulence",
+                        "needs intensity (\"light\", \"moderate\", \"severe\") or sigma_m_s",
+                    ))
+                }
+                (None, Some(sg)) => {
+                    finite(src, "turbulence.sigma_m_s", sg)?;
+                    if !(0.0..=100.0).contains(&sg) {
+                        return Err(err(
+                            src,
+                            "turbulence.sigma_m_s",
+                            format!("must lie in 0..100 m/s, got {sg}"),
+                        ));
+                    }
+                    scales.sigma_m_s = [sg; 3];
+                }
+                (Some(_), None) => {}
+            }
+            if let Some(l) = t.scale_length_m {
+                positive(src, "turbulence.scale_length_m", l)?;
+                if l > 1e5 {
+                    return Err(err(
+                        src,
+                        "turbulence.scale_length_m",
+                        format!("must be at most 1e5 m, got {l}"),
+                    ));
+                }
+                scales.length_m = [l; 3];
+            }
+            Some(TurbulenceSpec {
+                model,
+                scales,
+                seed: t.seed,
+            })
+        }
+    };
+    let mut gusts = Vec::new();
+    for (i, g) in spec.gusts.iter().enumerate() {
+        let f = |k: &str| format!("gusts[{i}].{k}");
+        for (k, v) in g.direction_ned.iter().enumerate() {
+            finite(src, &format!("gusts[{i}].direction_ned[{k}]"), *v)?;
+        }
+        let d = nalgebra::Vector3::from(g.direction_ned);
+        if d.norm() == 0.0 {
+            return Err(err(src, &f("direction_ned"), "must not be the zero vector"));
+        }
+        finite(src, &f("amplitude_m_s"), g.amplitude_m_s)?;
+        if g.amplitude_m_s.abs() > 100.0 {
+            return Err(err(
+                src,
+                &f("amplitude_m_s"),
+                format!("must lie within +-100 m/s, got {}", g.amplitude_m_s),
+            ));
+        }
+        positive(src, &f("length_m"), g.length_m)?;
+        if g.length_m > 1e5 {
+            return Err(err(
+                src,
+                &f("length_m"),
+                format!("must be at most 1e5 m, got {}", g.length_m),
+            ));
+        }
+        finite(src, &f("start_s"), g.start_s)?;
+        if g.start_s < 0.0 {
+            return Err(err(
+                src,
+                &f("start_s"),
+                format!("must not be negative, got {}", g.start_s),
+            ));
+        }
+        gusts.push(Gust {
+            direction_ned: d,
+            amplitude_m_s: g.amplitude_m_s,
+            length_m: g.length_m,
+            start_s: g.start_s,
+        });
+    }
+    let profile = match &spec.wind_profile {
+        None => None,
+        Some(WindProfileToml::Power {
+            exponent,
+            reference_height_m,
+        }) => {
+            finite(src, "wind_profile.exponent", *exponent)?;
+            if !(0.0..=1.0).contains(exponent) {
+                return Err(err(
+                    src,
+                    "wind_profile.exponent",
+                    format!("must lie in 0..1, got {exponent}"),
+                ));
+            }
+            Some(WindProfile::Power {
+                exponent: *exponent,
+                reference_height_m: positive(
+                    src,
+                    "wind_profile.reference_height_m",
+                    *reference_height_m,
+                )?,
+            })
+        }
+        Some(WindProfileToml::Log {
+            roughness_length_m,
+            reference_height_m,
+        }) => {
+            let z0 = positive(src, "wind_profile.roughness_length_m", *roughness_length_m)?;
+            let h = positive(src, "wind_profile.reference_height_m", *reference_height_m)?;
+            if z0 >= h {
+                return Err(err(
+                    src,
+                    "wind_profile.roughness_length_m",
+                    format!("must be below reference_height_m ({h} m), got {z0}"),
+                ));
+            }
+            Some(WindProfile::Log {
+                roughness_length_m: z0,
+                reference_height_m: h,
+            })
+        }
+    };
+    Ok(Some(AirSpec {
+        turbulence,
+        reference_altitude_m,
+        gusts,
+        profile,
+        start_altitude_m,
+    }))
 }
 
 fn err(src: &Source, field: &str, msg: impl std::fmt::Display) -> InputError {
@@ -617,7 +941,25 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
             "a [turn_sweep] scenario solves steady turns, it flies no time history to hold",
         ));
     }
+    let air = air_spec(&src, &spec, &start)?;
+    if rudders_deg.is_some() && air.is_some() {
+        let f = if spec.turbulence.is_some() {
+            "turbulence"
+        } else if spec.gusts.is_empty() {
+            "wind_profile"
+        } else {
+            "gusts"
+        };
+        return Err(err(
+            &src,
+            f,
+            "a [turn_sweep] scenario solves steady turns in steady air: turbulence, gusts and \
+             a wind profile need a time history",
+        ));
+    }
     Ok(Scenario {
+        air,
+        source: src,
         holds,
         plan: InputPlan {
             base: Default::default(),

@@ -15,7 +15,12 @@ pub struct Job {
     pub id: String,
     pub scenario: usize,
     pub overrides: Vec<(String, f64)>,
+    /// The turbulence seed of this run (a `turbulence.seed` column), if not the scenario's.
+    pub seed: Option<u64>,
 }
+
+/// The variations column that sets the scenario's turbulence seed instead of a vehicle field.
+pub const SEED_COLUMN: &str = "turbulence.seed";
 
 /// What one run gives.
 #[derive(Debug, Clone, Default)]
@@ -133,12 +138,13 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
     let mut spec: VehicleSpec = value
         .try_into()
         .map_err(|e: toml::de::Error| e.to_string())?;
-    if let Some(w) = sc.spec.wind_ned_m_s {
-        spec.environment.wind_ned_m_s = w;
-    }
+    let wind = sc.apply_wind(&mut spec);
     let m = Model::new(&spec).map_err(|e| e.to_string())?;
     let (start, base) =
         crate::commands::flight::initial_condition(&m, sc).map_err(|e| e.to_string())?;
+    let mut env = sc
+        .environment(&m, wind, &start, job.seed)
+        .map_err(|e| e.to_string())?;
     r.trim_thrust_n = base.thrust_n;
     r.trim_elevator_deg = base.elevator_rad.to_degrees();
     let plan = sim::InputPlan {
@@ -157,15 +163,30 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
     };
     // A scenario with holds beyond the proportional speed hold flies its autopilot (built on
     // this run's plan); any other flies the plan itself, as before.
-    match sc.holds.autopilot(&plan, &start) {
-        Some(mut ap) => {
-            sim::simulate_with(&m, &start, &mut ap, sc.integrator, sc.duration_s, observe)
+    let mut ap = sc.holds.autopilot(&plan, &start);
+    match (env.as_mut(), ap.as_mut()) {
+        (Some(e), ap) => {
+            let mut plan_ctl = plan.clone();
+            let ctl: &mut dyn sim::Controller = match ap {
+                Some(ap) => ap,
+                None => &mut plan_ctl,
+            };
+            sim::simulate_in(&m, e, &start, ctl, sc.integrator, sc.duration_s, observe)
         }
-        None => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
+        (None, Some(ap)) => {
+            sim::simulate_with(&m, &start, ap, sc.integrator, sc.duration_s, observe)
+        }
+        (None, None) => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
     }
     .map_err(|e| e.to_string())?;
     let (phi, theta, psi) = last.euler();
-    r.final_airspeed_m_s = (last.velocity_m_s - m.wind_body(&last)).norm();
+    let wind_body = match &env {
+        None => m.wind_body(&last),
+        Some(e) => last.attitude.inverse_transform_vector(
+            &airship_core::Environment::air(e, &last.position_ned_m, sc.duration_s).wind_ned_m_s,
+        ),
+    };
+    r.final_airspeed_m_s = (last.velocity_m_s - wind_body).norm();
     r.final_theta_deg = theta.to_degrees();
     r.final_phi_deg = phi.to_degrees();
     r.final_psi_deg = psi.to_degrees();
@@ -250,6 +271,7 @@ pub fn prepare(
                 id: (i + 1).to_string(),
                 scenario: i,
                 overrides: vec![],
+                seed: None,
             })
             .collect(),
         Some(path) => {
@@ -267,17 +289,42 @@ pub fn prepare(
             let base: toml::Value = toml::from_str(&scenarios[0].vehicle_source.text)
                 .map_err(|e| InputError(e.to_string()))?;
             for (p, _) in &rows[0].1 {
+                if p == SEED_COLUMN {
+                    if scenarios[0].air.as_ref().and_then(|a| a.turbulence).is_none() {
+                        return Err(InputError(format!(
+                            "{path}: column `{p}`: scenario {} has no [turbulence] block to seed",
+                            scenarios[0].spec.name
+                        )));
+                    }
+                    continue;
+                }
                 let mut probe = base.clone();
                 set_path(&mut probe, p, 1.0)
                     .map_err(|e| InputError(format!("{path}: column `{p}`: {e}")))?;
             }
-            rows.into_iter()
-                .map(|(id, ov)| Job {
+            let mut jobs = Vec::with_capacity(rows.len());
+            for (id, ov) in rows {
+                let mut seed = None;
+                let mut overrides = Vec::with_capacity(ov.len());
+                for (p, x) in ov {
+                    if p != SEED_COLUMN {
+                        overrides.push((p, x));
+                    } else if x >= 0.0 && x <= 9_007_199_254_740_992.0 && x.fract() == 0.0 {
+                        seed = Some(x as u64);
+                    } else {
+                        return Err(InputError(format!(
+                            "{path}: run `{id}`: column `{SEED_COLUMN}`: {x} is not a whole number in 0..2^53"
+                        )));
+                    }
+                }
+                jobs.push(Job {
                     id,
                     scenario: 0,
-                    overrides: ov,
-                })
-                .collect()
+                    overrides,
+                    seed,
+                });
+            }
+            jobs
         }
     };
     Ok((scenarios, jobs))

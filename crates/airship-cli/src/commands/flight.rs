@@ -11,7 +11,8 @@ use airship_core::limits::{self, Saturation};
 use airship_core::modes;
 use airship_core::sim;
 use airship_core::trim::{self, TrimRequest, TrimResult, TrimVar, EQUATIONS};
-use airship_core::{Inputs, Model, State, VehicleSpec};
+use airship_core::turbulence::TurbulentAir;
+use airship_core::{Environment, Inputs, Model, State, VehicleSpec};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
@@ -540,11 +541,16 @@ pub fn turn_cmd(
 
 /// The scenario's vehicle as a model, with the scenario's wind override applied.
 pub fn load_model(sc: &Scenario) -> Result<Model, InputError> {
+    Ok(load_flight_model(sc)?.0)
+}
+
+/// As [`load_model`], with the steady wind before the scenario's `[wind_profile]` (the
+/// profile's reference wind, for [`Scenario::environment`]).
+pub fn load_flight_model(sc: &Scenario) -> Result<(Model, [f64; 3]), InputError> {
     let mut spec: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
-    if let Some(w) = sc.spec.wind_ned_m_s {
-        spec.environment.wind_ned_m_s = w;
-    }
-    Model::new(&spec).map_err(|e| input::spec_error(&sc.vehicle_source, &e))
+    let wind = sc.apply_wind(&mut spec);
+    let m = Model::new(&spec).map_err(|e| input::spec_error(&sc.vehicle_source, &e))?;
+    Ok((m, wind))
 }
 
 /// CSV header of a time history: states, inputs, air data, then every term's force and moment.
@@ -561,6 +567,9 @@ airspeed_m_s,alpha_deg,beta_deg,elevator_deg,rudder_deg,aileron_deg,thrust_n,vec
     }
     h + COMMAND_COLUMNS
 }
+
+/// The columns a flight in turbulence, gusts or shear appends: the wind at the CV, NED.
+pub const WIND_COLUMNS: &str = ",wind_n_m_s,wind_e_m_s,wind_d_m_s";
 
 /// The raw commands (before the actuators' limits) and the saturation flags, appended to every
 /// time-history row; the input columns before them are the commands as applied.
@@ -581,10 +590,38 @@ pub struct RowData {
 /// One CSV row of the commands `u`: the inputs as applied, then the raw commands and the
 /// saturation flags.
 pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> RowData {
+    csv_row_in(m, None, t, s, u, line)
+}
+
+/// As [`csv_row`], in a scenario's air when given: the air data and the terms with its wind at
+/// the CV (and wherever the model samples it), and [`WIND_COLUMNS`] at the end.
+pub fn csv_row_in(
+    m: &Model,
+    env: Option<&TurbulentAir>,
+    t: f64,
+    s: &State,
+    u: &Inputs,
+    line: &mut String,
+) -> RowData {
     line.clear();
     let (a, sat) = limits::applied(m, u);
-    let ad = airship_core::aero::air_data(m, s);
-    let (v, alpha, beta) = (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad);
+    let (v, alpha, beta, wind) = match env {
+        None => {
+            let ad = airship_core::aero::air_data(m, s);
+            (ad.airspeed_m_s, ad.alpha_rad, ad.beta_rad, None)
+        }
+        Some(e) => {
+            let w = e.air(&s.position_ned_m, t).wind_ned_m_s;
+            let air = s.velocity_m_s - s.attitude.inverse_transform_vector(&w);
+            let v = air.norm();
+            let beta = if v > 0.0 {
+                (air.y / v).clamp(-1.0, 1.0).asin()
+            } else {
+                0.0
+            };
+            (v, air.z.atan2(air.x), beta, Some(w))
+        }
+    };
     let (phi, theta, psi) = s.euler();
     let w = s.omega_rad_s;
     let vals = [
@@ -618,7 +655,11 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> R
         }
         line.push_str(buf.format(*x));
     }
-    for (_, wr) in m.terms(s, u).named() {
+    let terms = match env {
+        None => m.terms(s, u),
+        Some(e) => m.terms_in(e, t, s, u),
+    };
+    for (_, wr) in terms.named() {
         for x in wr.force.iter().chain(wr.moment.iter()) {
             line.push(',');
             line.push_str(buf.format(*x));
@@ -636,6 +677,12 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> R
     }
     line.push(',');
     line.push_str(&sat.bits().to_string());
+    if let Some(w) = wind {
+        for x in w.iter() {
+            line.push(',');
+            line.push_str(buf.format(*x));
+        }
+    }
     RowData {
         airspeed_m_s: v,
         alpha_rad: alpha,
@@ -840,7 +887,7 @@ pub fn simulate_cmd(
 ) -> Result<(), Failure> {
     let mut sc = scenario::load(arg, None)?;
     apply_options(&mut sc, opts)?;
-    let m = load_model(&sc)?;
+    let (m, wind) = load_flight_model(&sc)?;
     if let Some(rudders) = &sc.rudders_deg {
         let speed = sc.trim_speed().expect("a turn sweep starts from [trim]");
         if !opts.json {
@@ -887,6 +934,8 @@ pub fn simulate_cmd(
     let (start, base) = initial_condition(&m, &sc)?;
     sc.plan.base = base;
     let mut autopilot = sc.autopilot(&start);
+    let mut env = sc.environment(&m, wind, &start, None)?;
+    let mut plan_ctl = sc.plan.clone();
     let fail = |e: String| {
         Failure::Input(format!(
             "scenario {}: {e}{}",
@@ -904,8 +953,22 @@ pub fn simulate_cmd(
             let mut set = OutputSet::begin(dir)?;
             let mut csv = set.create("time_history.csv")?;
             let progress = std::io::stderr().is_terminal() && rows_est > 2e5;
-            let rec = match autopilot.as_mut() {
-                Some(ap) => record_csv_with(
+            let rec = match (env.as_mut(), autopilot.as_mut()) {
+                (Some(e), ap) => record_csv_in(
+                    &m,
+                    e,
+                    &start,
+                    match ap {
+                        Some(ap) => ap,
+                        None => &mut plan_ctl,
+                    },
+                    sc.integrator,
+                    sc.duration_s,
+                    sc.output_interval_s,
+                    &mut csv,
+                    progress,
+                ),
+                (None, Some(ap)) => record_csv_with(
                     &m,
                     &start,
                     ap,
@@ -915,7 +978,7 @@ pub fn simulate_cmd(
                     &mut csv,
                     progress,
                 ),
-                None => record_csv(
+                (None, None) => record_csv(
                     &m,
                     &start,
                     &sc.plan,
@@ -947,11 +1010,18 @@ pub fn simulate_cmd(
                 true
             };
             let (dur, dt) = (sc.duration_s, sc.output_interval_s);
-            match autopilot.as_mut() {
-                Some(ap) => {
+            match (env.as_mut(), autopilot.as_mut()) {
+                (Some(e), ap) => {
+                    let ctl: &mut dyn sim::Controller = match ap {
+                        Some(ap) => ap,
+                        None => &mut plan_ctl,
+                    };
+                    sim::simulate_sampled_in(&m, e, &start, ctl, sc.integrator, dur, dt, observe)
+                }
+                (None, Some(ap)) => {
                     sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
                 }
-                None => {
+                (None, None) => {
                     sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
                 }
             }
@@ -978,6 +1048,10 @@ pub fn simulate_cmd(
         "saturation": sat.json(rec_rows),
         "files": files_json(&files),
     });
+    let mut v = v;
+    if let Some(a) = &sc.air {
+        v["air"] = air_json(a);
+    }
     if !opts.json && sat.any.any() {
         crate::warn!("{}", sat.text(rec_rows).trim_end());
     }
@@ -1020,10 +1094,63 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+    record_csv_by(m, None, initial, duration_s, interval_s, w, progress, |observe| {
         sim::simulate_sampled(
             m, initial, plan, integrator, duration_s, interval_s, observe,
         )
+    })
+}
+
+/// As [`record_csv_with`], flying in a scenario's air; the rows carry its wind at the CV.
+#[allow(clippy::too_many_arguments)]
+pub fn record_csv_in<W: Write>(
+    m: &Model,
+    env: &mut TurbulentAir,
+    initial: &State,
+    ctl: &mut dyn sim::Controller,
+    integrator: sim::Integrator,
+    duration_s: f64,
+    interval_s: f64,
+    w: &mut W,
+    progress: bool,
+) -> Result<Recording, String> {
+    // The observer samples its own copy (the integrator holds the flight's); both are the same
+    // function of the seed, the copy kept as far ahead as the observed state.
+    let mut seen = env.clone();
+    record_csv_by(
+        m,
+        Some(&mut seen),
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| {
+            sim::simulate_sampled_in(
+                m, env, initial, ctl, integrator, duration_s, interval_s, observe,
+            )
+        },
+    )
+}
+
+/// What `simulate --json` reports of a scenario's air.
+fn air_json(a: &scenario::AirSpec) -> Value {
+    json!({
+        "turbulence": a.turbulence.map(|t| json!({
+            "model": match t.model {
+                airship_core::turbulence::SpectrumModel::Dryden => "dryden",
+                airship_core::turbulence::SpectrumModel::VonKarman => "von_karman",
+            },
+            "sigma_m_s": t.scales.sigma_m_s,
+            "scale_length_m": t.scales.length_m,
+            "seed": t.seed,
+            "altitude_m": a.reference_altitude_m,
+        })),
+        "gusts": a.gusts.len(),
+        "wind_profile": a.profile.map(|p| match p {
+            airship_core::turbulence::WindProfile::Power { .. } => "power",
+            airship_core::turbulence::WindProfile::Log { .. } => "log",
+        }),
     })
 }
 
@@ -1039,15 +1166,17 @@ pub fn record_csv_with<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
+    record_csv_by(m, None, initial, duration_s, interval_s, w, progress, |observe| {
         sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
     })
 }
 
 type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;
 
+#[allow(clippy::too_many_arguments)]
 fn record_csv_by<W: Write>(
     m: &Model,
+    mut env: Option<&mut TurbulentAir>,
     initial: &State,
     duration_s: f64,
     interval_s: f64,
@@ -1055,7 +1184,8 @@ fn record_csv_by<W: Write>(
     progress: bool,
     fly: impl FnOnce(Observer) -> Result<sim::SimStats, sim::SimError>,
 ) -> Result<Recording, String> {
-    writeln!(w, "{}", csv_header(m)).map_err(|e| e.to_string())?;
+    let wind_cols = if env.is_some() { WIND_COLUMNS } else { "" };
+    writeln!(w, "{}{wind_cols}", csv_header(m)).map_err(|e| e.to_string())?;
     let rows_est = (duration_s / interval_s).floor() as usize + 2;
     let stride = rows_est.div_ceil(PLOT_ROWS).max(1);
     let mut plot_rows: Vec<[f64; 11]> = Vec::with_capacity(rows_est.min(PLOT_ROWS) + 2);
@@ -1066,7 +1196,13 @@ fn record_csv_by<W: Write>(
     let mut sat = SaturationLog::default();
     let mut last = *initial;
     let stats = fly(&mut |t, s, u| {
-        let row = csv_row(m, t, s, u, &mut line);
+        let row = match env.as_deref_mut() {
+            None => csv_row(m, t, s, u, &mut line),
+            Some(e) => {
+                e.step_done(t, &s.position_ned_m);
+                csv_row_in(m, Some(e), t, s, u, &mut line)
+            }
+        };
         sat.add(t, row.saturation);
         if let Err(e) = writeln!(w, "{line}") {
             io_err = Some(e);
