@@ -228,7 +228,8 @@ enum Command {
         /// Scenario files or built-in names (default: the elevator doublet).
         scenarios: Vec<String>,
         /// CSV: optional `run` column, then dotted vehicle fields (mass.total_kg, mass.cg_m[2],
-        /// fins[*].stall_angle_deg, ...), one row of values per run.
+        /// fins[*].stall_angle_deg, ...), one row of values per run; a `turbulence.seed` column
+        /// sets the scenario's turbulence seed per run (a dispersion over turbulence).
         #[arg(long)]
         variations: Option<String>,
         #[arg(long, allow_hyphen_values = true)]

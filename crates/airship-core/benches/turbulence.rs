@@ -1,0 +1,104 @@
+//! The cost of flying in turbulence (issue 13, "Speed"): the state derivative with a frozen
+//! Dryden field sampled at the CV, at the hull's crossflow panels and at each fin, against the
+//! same derivative in the vehicle file's steady air; target within 2x. `cargo bench -p
+//! airship-core --bench turbulence`. See bench/README.md for the figures.
+use airship_core::atmosphere::Atmosphere;
+use airship_core::sim::{self, InputPlan, Integrator};
+use airship_core::trim::{self, TrimRequest};
+use airship_core::turbulence::{
+    mil_scales, Intensity, SpectrumModel, TurbulenceSpec, TurbulentAir, WindField,
+};
+use airship_core::{Inputs, Model, State, VehicleSpec};
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{UnitQuaternion, Vector3};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn skyship() -> Model {
+    let spec: VehicleSpec =
+        toml::from_str(include_str!("../../../vehicles/skyship500.toml")).unwrap();
+    Model::new(&spec).unwrap()
+}
+
+fn moderate(m: &Model, start: &State) -> TurbulentAir {
+    let field = WindField {
+        atmosphere: Atmosphere::Fixed {
+            density_kg_m3: m.air_density_kg_m3(),
+        },
+        wind_ned_m_s: Vector3::zeros(),
+        profile: None,
+        turbulence: Some(TurbulenceSpec {
+            model: SpectrumModel::Dryden,
+            scales: mil_scales(SpectrumModel::Dryden, Intensity::Moderate, 300.0).unwrap(),
+            seed: 1,
+        }),
+        reference_altitude_m: 300.0,
+        gusts: vec![],
+    };
+    TurbulentAir::new(&field, start, m.hull().length_m).unwrap()
+}
+
+fn benches(c: &mut Criterion) {
+    let m = skyship();
+    // The suite's generic flight state (every term active), 300 m up.
+    let s = State {
+        velocity_m_s: Vector3::new(12.8, 0.6, 0.9),
+        omega_rad_s: Vector3::new(0.01, 0.02, -0.03),
+        attitude: UnitQuaternion::from_euler_angles(0.02, 0.05, 0.3),
+        position_ned_m: Vector3::new(0.0, 0.0, -300.0),
+    };
+    let u = Inputs {
+        elevator_rad: 0.05,
+        rudder_rad: -0.1,
+        thrust_n: 2000.0,
+        ..Default::default()
+    };
+    let env = moderate(&m, &s);
+    let mut g = c.benchmark_group("turbulence");
+    let mut cache = airship_core::ControlCache::new(&m);
+    g.bench_function("state_derivative_cached_inputs_steady_air", |b| {
+        b.iter(|| m.derivative_cached(black_box(&s), black_box(&u), &mut cache))
+    });
+    g.bench_function("state_derivative_cached_inputs_dryden_along_hull", |b| {
+        b.iter(|| m.derivative_cached_in(&env, black_box(3.0), black_box(&s), black_box(&u), &mut cache))
+    });
+    g.bench_function("state_derivative_steady_air", |b| {
+        b.iter(|| m.derivative(black_box(&s), black_box(&u)))
+    });
+    g.bench_function("state_derivative_dryden_along_hull", |b| {
+        b.iter(|| m.derivative_in(&env, black_box(3.0), black_box(&s), black_box(&u)))
+    });
+    // 100 s at 100 Hz from the 25 kt trim, without and with the field.
+    let tr = trim::trim(&m, &TrimRequest::level(&m, 12.861)).unwrap();
+    let mut s0 = tr.state;
+    s0.position_ned_m.z = -300.0;
+    let plan = InputPlan {
+        base: tr.inputs,
+        ..Default::default()
+    };
+    let rk4 = Integrator::Rk4 { step_s: 0.01 };
+    g.bench_function("flight_100s_rk4_100hz_steady_air", |b| {
+        b.iter(|| black_box(sim::fly(&m, &s0, &plan, rk4, 100.0).unwrap().0))
+    });
+    g.bench_function("flight_100s_rk4_100hz_dryden_along_hull", |b| {
+        b.iter(|| {
+            let mut env = moderate(&m, &s0);
+            let mut ctl = plan.clone();
+            let mut last = s0;
+            sim::simulate_in(&m, &mut env, &s0, &mut ctl, rk4, 100.0, |_, s, _| {
+                last = *s;
+                true
+            })
+            .unwrap();
+            black_box(last)
+        })
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = turbulence;
+    config = Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3)).sample_size(30);
+    targets = benches
+}
+criterion_main!(turbulence);
