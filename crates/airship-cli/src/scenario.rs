@@ -3,13 +3,13 @@
 
 use crate::input::{self, InputError, Source};
 use airship_core::atmosphere::Atmosphere;
+use airship_core::autopilot::{AltitudeHold, Autopilot, HeadingHold, SpeedPi};
+use airship_core::sim::{Command, InputPlan, Integrator, Schedule, Shape, Signal, SpeedHold};
+use airship_core::trim::{AidAxis, TrimVar};
 use airship_core::turbulence::{
     self, Gust, Intensity, SpectrumModel, TurbulenceSpec, TurbulentAir, WindField, WindProfile,
 };
 use airship_core::{Model, VehicleSpec};
-use airship_core::autopilot::{AltitudeHold, Autopilot, HeadingHold, SpeedPi};
-use airship_core::sim::{Command, InputPlan, Integrator, Schedule, Shape, Signal, SpeedHold};
-use airship_core::trim::{AidAxis, TrimVar};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -397,7 +397,9 @@ impl Scenario {
         }
         let w = spec.environment.wind_ned_m_s;
         if let Some(p) = self.air.as_ref().and_then(|a| a.profile) {
-            let f = p.factor(self.air.as_ref().map_or(0.0, |a| a.start_altitude_m)).0;
+            let f = p
+                .factor(self.air.as_ref().map_or(0.0, |a| a.start_altitude_m))
+                .0;
             spec.environment.wind_ned_m_s = w.map(|x| x * f);
         }
         w

@@ -60,7 +60,14 @@ fn the_built_in_turbulence_scenario_flies_and_writes_its_plots() {
     let d = tempfile::tempdir().unwrap();
     let (c, _, e) = airship_in(
         d.path(),
-        &["simulate", "moderate_turbulence", "--duration", "20", "--out", "o"],
+        &[
+            "simulate",
+            "moderate_turbulence",
+            "--duration",
+            "20",
+            "--out",
+            "o",
+        ],
     );
     assert_eq!(c, 0, "{e}");
     for f in ["time_history.csv", "response.svg", "response.png"] {
@@ -142,7 +149,10 @@ fn batch_disperses_over_turbulence_seeds() {
     std::fs::write(d.path().join("frac.csv"), "run,turbulence.seed\na,1.5\n").unwrap();
     let (c, _, e) = airship_in(d.path(), &["batch", "t.toml", "--variations", "frac.csv"]);
     assert_eq!(c, 2, "{e}");
-    assert!(e.contains("frac.csv") && e.contains("turbulence.seed"), "{e}");
+    assert!(
+        e.contains("frac.csv") && e.contains("turbulence.seed"),
+        "{e}"
+    );
     let (c, _, e) = airship_in(
         d.path(),
         &["batch", "elevator_doublet", "--variations", "seeds.csv"],

@@ -38,6 +38,14 @@ fn moderate(m: &Model, start: &State) -> TurbulentAir {
     TurbulentAir::new(&field, start, m.hull().length_m).unwrap()
 }
 
+/// Steady air declared non-uniform, so that the model samples it everywhere.
+struct Pointwise(airship_core::SteadyAir);
+impl airship_core::Environment for Pointwise {
+    fn air(&self, p: &Vector3<f64>, t: f64) -> airship_core::AirSample {
+        self.0.air(p, t)
+    }
+}
+
 fn benches(c: &mut Criterion) {
     let m = skyship();
     // The suite's generic flight state (every term active), 300 m up.
@@ -60,8 +68,32 @@ fn benches(c: &mut Criterion) {
         b.iter(|| m.derivative_cached(black_box(&s), black_box(&u), &mut cache))
     });
     g.bench_function("state_derivative_cached_inputs_dryden_along_hull", |b| {
-        b.iter(|| m.derivative_cached_in(&env, black_box(3.0), black_box(&s), black_box(&u), &mut cache))
+        b.iter(|| {
+            m.derivative_cached_in(
+                &env,
+                black_box(3.0),
+                black_box(&s),
+                black_box(&u),
+                &mut cache,
+            )
+        })
     });
+    // The same steady air given point by point: the cost of the sampling path alone.
+    let pointwise = Pointwise(m.steady_air());
+    g.bench_function(
+        "state_derivative_cached_inputs_steady_air_sampled_along_hull",
+        |b| {
+            b.iter(|| {
+                m.derivative_cached_in(
+                    &pointwise,
+                    black_box(3.0),
+                    black_box(&s),
+                    black_box(&u),
+                    &mut cache,
+                )
+            })
+        },
+    );
     g.bench_function("state_derivative_steady_air", |b| {
         b.iter(|| m.derivative(black_box(&s), black_box(&u)))
     });

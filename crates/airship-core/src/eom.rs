@@ -25,7 +25,7 @@ use crate::terms::control_surface::{Flap, FlapCoefficients, SurfaceCommands};
 use crate::terms::fin_normal::{FinBatch, FinFlow};
 use crate::terms::hull_viscous::PANELS;
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
-use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -491,6 +491,13 @@ impl Model {
             sink.add(Term::AddedMassWind, w);
         }
         let uniform = env.is_uniform();
+        // Air that is not uniform is sampled at many points: one rotation matrix serves them all
+        // (the uniform path keeps the quaternion, bit for bit as before).
+        let rot = if uniform {
+            Matrix3::identity()
+        } else {
+            *s.attitude.to_rotation_matrix().matrix()
+        };
         let hull_viscous = if uniform {
             self.crossflow.eval(rho, &air)
         } else {
@@ -498,11 +505,11 @@ impl Model {
             let panels = &self.crossflow.stations(&air).panels;
             let mut rho_p = [rho; PANELS];
             let mut dw = [Vector3::zeros(); PANELS];
+            let axis = rot.column(0).into_owned();
             for ((x, r), d) in panels.x_m.iter().zip(&mut rho_p).zip(&mut dw) {
-                let p = s.position_ned_m + s.attitude.transform_vector(&Vector3::new(*x, 0.0, 0.0));
-                let here = env.air(&p, t);
+                let here = env.air(&(s.position_ned_m + axis * *x), t);
                 *r = here.density_kg_m3;
-                *d = to_body(&(here.wind_ned_m_s - cv.wind_ned_m_s));
+                *d = rot.tr_mul(&(here.wind_ned_m_s - cv.wind_ned_m_s));
             }
             self.crossflow.eval_panels(&rho_p, &dw, &air)
         };
@@ -529,14 +536,12 @@ impl Model {
                     let mut flows = [FinFlow::default(); FinBatch::LANES];
                     for ((fl, fin), at) in flows.iter_mut().zip(fins).zip(&mut local) {
                         if !uniform {
-                            let p = s.position_ned_m
-                                + s.attitude
-                                    .transform_vector(&fin.aero.geom.reference_point_m);
+                            let p = s.position_ned_m + rot * fin.aero.geom.reference_point_m;
                             let here = env.air(&p, t);
                             *at = (
                                 here.density_kg_m3,
                                 AirMotion {
-                                    v_air: s.velocity_m_s - to_body(&here.wind_ned_m_s),
+                                    v_air: s.velocity_m_s - rot.tr_mul(&here.wind_ned_m_s),
                                     omega: s.omega_rad_s,
                                 },
                             );
@@ -613,12 +618,11 @@ impl Model {
                 w += if uniform {
                     b.eval(rho, &air)
                 } else {
-                    let p = s.position_ned_m + s.attitude.transform_vector(&b.position_m);
-                    let here = env.air(&p, t);
+                    let here = env.air(&(s.position_ned_m + rot * b.position_m), t);
                     b.eval(
                         here.density_kg_m3,
                         &AirMotion {
-                            v_air: s.velocity_m_s - to_body(&here.wind_ned_m_s),
+                            v_air: s.velocity_m_s - rot.tr_mul(&here.wind_ned_m_s),
                             omega: s.omega_rad_s,
                         },
                     )

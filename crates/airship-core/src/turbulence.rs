@@ -123,9 +123,15 @@ const POE_FT_S: [[f64; 12]; 7] = [
     [4.2, 3.6, 3.3, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0],
     [8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0],
-    [11.8, 13.0, 16.0, 15.1, 11.6, 9.7, 8.1, 8.2, 7.9, 4.9, 3.2, 2.1],
-    [15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1],
-    [18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2],
+    [
+        11.8, 13.0, 16.0, 15.1, 11.6, 9.7, 8.1, 8.2, 7.9, 4.9, 3.2, 2.1,
+    ],
+    [
+        15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1,
+    ],
+    [
+        18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2,
+    ],
 ];
 
 /// Intensities σ (m/s) and scale lengths L (m) of the three components (u, v, w).
@@ -144,7 +150,7 @@ pub const MIN_ALTITUDE_M: f64 = 10.0 * FT;
 /// table (80 000 ft).
 pub fn mil_scales(model: SpectrumModel, intensity: Intensity, altitude_m: f64) -> Option<Scales> {
     let h = altitude_m / FT;
-    if !(h >= 10.0 && h <= 80_000.0) {
+    if !(10.0..=80_000.0).contains(&h) {
         return None;
     }
     let low = |h: f64| {
@@ -230,11 +236,9 @@ impl FormingFilter {
         let (s, l) = (scales.sigma_m_s[k], scales.length_m[k]);
         let (num, den, gain) = match (model, k) {
             (SpectrumModel::Dryden, 0) => (vec![1.0], vec![1.0, 1.0], s * (2.0 * l).sqrt()),
-            (SpectrumModel::Dryden, _) => (
-                vec![1.0, 3f64.sqrt()],
-                vec![1.0, 2.0, 1.0],
-                s * l.sqrt(),
-            ),
+            (SpectrumModel::Dryden, _) => {
+                (vec![1.0, 3f64.sqrt()], vec![1.0, 2.0, 1.0], s * l.sqrt())
+            }
             (SpectrumModel::VonKarman, 0) => (
                 vec![1.0, 0.25],
                 vec![1.0, 1.357, 0.1987],
@@ -278,7 +282,9 @@ impl FormingFilter {
 /// Small dense matrices for the filters' discretisation, in plain loops (no platform-dependent
 /// kernels, so the numbers are the same everywhere).
 type Mat = [[f64; 6]; 6];
+// The small dense matrix routines below index rows and columns as the formulas do.
 
+#[allow(clippy::needless_range_loop)]
 fn mat_mul(a: &Mat, b: &Mat, n: usize) -> Mat {
     let mut c = [[0.0; 6]; 6];
     for i in 0..n {
@@ -294,6 +300,7 @@ fn mat_mul(a: &Mat, b: &Mat, n: usize) -> Mat {
 }
 
 /// e^M by scaling and squaring with an 18-term Taylor series (‖M/2^k‖ ≤ 1/2).
+#[allow(clippy::needless_range_loop)]
 fn expm(m: &Mat, n: usize) -> Mat {
     let norm = (0..n)
         .map(|i| (0..n).map(|j| m[i][j].abs()).sum::<f64>())
@@ -337,6 +344,7 @@ fn expm(m: &Mat, n: usize) -> Mat {
 
 /// Lower Cholesky factor of a symmetric positive semi-definite matrix (pivots at or below zero,
 /// from rounding, give a zero column).
+#[allow(clippy::needless_range_loop)]
 fn cholesky(a: &Mat, n: usize) -> Mat {
     let mut l = [[0.0; 6]; 6];
     for j in 0..n {
@@ -372,6 +380,7 @@ struct Discrete {
 }
 
 impl Discrete {
+    #[allow(clippy::needless_range_loop)]
     fn new(f: &FormingFilter, dx: f64) -> Discrete {
         let n = f.den.len() - 1;
         let l = f.length_m;
@@ -427,6 +436,7 @@ impl Discrete {
     }
 
     /// The stationary covariance P = sum_k Phi^k Q Phi^kT, by doubling.
+    #[allow(clippy::needless_range_loop)]
     fn stationary_factor(&self) -> Mat {
         let n = self.n;
         let mut q = [[0.0; 6]; 6];
@@ -455,6 +465,7 @@ impl Discrete {
         cholesky(&s, n)
     }
 
+    #[allow(clippy::needless_range_loop)]
     fn draw(rng: &mut Normals, g: &Mat, n: usize) -> [f64; 3] {
         let mut z = [0.0; 3];
         for v in z.iter_mut().take(n) {
@@ -525,11 +536,20 @@ impl Normals {
     }
 }
 
+// ln 2 in a high part with trailing zero bits (k * LN2_HI is exact for the k used) and the rest
+// (fdlibm's split).
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+
 /// Natural logarithm in plain arithmetic (the same bits on every platform): x = m 2^e with m in
 /// [√½, √2), ln m = 2 atanh((m − 1)/(m + 1)) by its series (|z| < 0.172, 12 terms: below 1e-19).
 fn ln(x: f64) -> f64 {
-    if !(x > 0.0) || !x.is_finite() {
-        return if x == 0.0 { f64::NEG_INFINITY } else { f64::NAN };
+    if x.is_nan() || x <= 0.0 || x.is_infinite() {
+        return if x == 0.0 {
+            f64::NEG_INFINITY
+        } else {
+            f64::NAN
+        };
     }
     let mut bits = x.to_bits();
     let mut e = ((bits >> 52) & 0x7ff) as i64;
@@ -550,9 +570,6 @@ fn ln(x: f64) -> f64 {
     for k in (0..12).rev() {
         s = s * z2 + 1.0 / (2 * k + 1) as f64;
     }
-    // ln 2 split in a high part exact in few bits and the rest.
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
     e * LN2_HI + (2.0 * z * s + e * LN2_LO)
 }
 
@@ -567,8 +584,6 @@ fn exp(x: f64) -> f64 {
     if x < -745.0 {
         return 0.0;
     }
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
     let k = (x / std::f64::consts::LN_2 + if x < 0.0 { -0.5 } else { 0.5 }) as i64;
     let r = (x - k as f64 * LN2_HI) - k as f64 * LN2_LO;
     let mut s = 1.0;
@@ -653,7 +668,10 @@ impl WindProfile {
             ),
         };
         if !(h.is_finite() && h > 0.0) {
-            return bad("reference_height_m", "must be a finite height above zero (m)");
+            return bad(
+                "reference_height_m",
+                "must be a finite height above zero (m)",
+            );
         }
         let (name, v, lo, hi) = other;
         if !(v.is_finite() && v >= lo && v <= hi && (name == "exponent" || v > 0.0)) {
@@ -667,8 +685,7 @@ impl WindProfile {
             );
         }
         if let WindProfile::Log {
-            roughness_length_m,
-            ..
+            roughness_length_m, ..
         } = *self
         {
             if roughness_length_m >= h {
@@ -739,6 +756,8 @@ struct Pattern {
     dropped: u64,
     origin: f64,
     samples: Vec<[f64; 3]>,
+    /// (samples.len() - 1) as f64, kept so that a lookup converts no integer.
+    top: f64,
 }
 
 impl Pattern {
@@ -746,7 +765,9 @@ impl Pattern {
         for f in &mut self.filters {
             f.step(&mut self.rng);
         }
-        self.samples.push(std::array::from_fn(|k| self.filters[k].output()));
+        self.samples
+            .push(std::array::from_fn(|k| self.filters[k].output()));
+        self.top = (self.samples.len() - 1) as f64;
     }
 
     fn extend_to(&mut self, xi: f64) {
@@ -761,6 +782,7 @@ impl Pattern {
         if n > 65_536.0 {
             let n = n as usize;
             self.samples.drain(..n);
+            self.top = (self.samples.len() - 1) as f64;
             self.dropped += n as u64;
             self.xi_first = self.origin + self.dropped as f64 * self.dx;
         }
@@ -769,13 +791,10 @@ impl Pattern {
     /// (value, slope d/dξ) of the three components at ξ; held at the ends.
     #[inline]
     fn at(&self, xi: f64) -> ([f64; 3], [f64; 3]) {
-        let last = self.samples.len() - 1;
         let s = (xi - self.xi_first) * self.inv_dx;
-        if !(s > 0.0) {
-            return (self.samples[0], [0.0; 3]);
-        }
-        if s >= last as f64 {
-            return (self.samples[last], [0.0; 3]);
+        if !(s > 0.0 && s < self.top) {
+            let end = if s > 0.0 { self.samples.len() - 1 } else { 0 };
+            return (self.samples[end], [0.0; 3]);
         }
         let i = s as usize;
         let f = s - i as f64;
@@ -818,7 +837,11 @@ impl TurbulentAir {
     /// The field for a flight from `initial`; `reach_m` bounds the distance from the CV of every
     /// point the model samples (half the hull's length and more is enough). Errors name the
     /// field (`turbulence.…`, `gusts[i].…`, `wind_profile.…`).
-    pub fn new(field: &WindField, initial: &State, reach_m: f64) -> Result<TurbulentAir, SpecError> {
+    pub fn new(
+        field: &WindField,
+        initial: &State,
+        reach_m: f64,
+    ) -> Result<TurbulentAir, SpecError> {
         let bad = |f: String, m: &str| SpecError {
             field: f,
             message: m.into(),
@@ -851,11 +874,8 @@ impl TurbulentAir {
             Some(t) => {
                 for k in 0..3 {
                     let (s, l) = (t.scales.sigma_m_s[k], t.scales.length_m[k]);
-                    if !(s.is_finite() && s >= 0.0 && s <= 100.0) {
-                        return Err(bad(
-                            "turbulence.sigma_m_s".into(),
-                            "must lie in 0..100 m/s",
-                        ));
+                    if !(s.is_finite() && (0.0..=100.0).contains(&s)) {
+                        return Err(bad("turbulence.sigma_m_s".into(), "must lie in 0..100 m/s"));
                     }
                     if !(l.is_finite() && l > 0.0 && l <= 1e5) {
                         return Err(bad(
@@ -864,7 +884,12 @@ impl TurbulentAir {
                         ));
                     }
                 }
-                let lmin = t.scales.length_m.iter().cloned().fold(f64::INFINITY, f64::min);
+                let lmin = t
+                    .scales
+                    .length_m
+                    .iter()
+                    .cloned()
+                    .fold(f64::INFINITY, f64::min);
                 // Fine enough for the shortest scale and for the fins' spacing.
                 let dx = (lmin / 16.0).min(1.0);
                 let mut rng = Normals::new(t.seed);
@@ -884,6 +909,7 @@ impl TurbulentAir {
                     xi_first: origin,
                     dropped: 0,
                     origin,
+                    top: 0.0,
                 };
                 p.extend_to(xi0 + reach_m + MARGIN_M);
                 Some(p)
@@ -894,7 +920,10 @@ impl TurbulentAir {
             let f = |k: &str| format!("gusts[{i}].{k}");
             let n = g.direction_ned.norm();
             if !(n.is_finite() && n > 0.0) {
-                return Err(bad(f("direction_ned"), "must be a finite vector of non-zero length"));
+                return Err(bad(
+                    f("direction_ned"),
+                    "must be a finite vector of non-zero length",
+                ));
             }
             if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= 100.0) {
                 return Err(bad(f("amplitude_m_s"), "must lie within +-100 m/s"));
@@ -1019,7 +1048,10 @@ mod tests {
         for i in 1..20_000 {
             let x = (i as f64 * 0.37).powi(3) * 1e-6;
             let (a, b) = (ln(x), x.ln());
-            assert!((a - b).abs() <= 4e-16 * b.abs().max(1.0), "ln {x}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 4e-16 * b.abs().max(1.0),
+                "ln {x}: {a} vs {b}"
+            );
             let y = (i as f64 - 10_000.0) * 0.07;
             let (a, b) = (exp(y), y.exp());
             assert!((a - b).abs() <= 4e-15 * b, "exp {y}: {a} vs {b}");
@@ -1039,6 +1071,9 @@ mod tests {
         assert!((d.phi[0][0] - phi).abs() < 1e-15);
         // y = c x: variance of one step's noise in y.
         let q = (d.c[0] * d.g[0][0]).powi(2);
-        assert!((q - 1.5f64.powi(2) * (1.0 - phi * phi)).abs() < 1e-13, "{q}");
+        assert!(
+            (q - 1.5f64.powi(2) * (1.0 - phi * phi)).abs() < 1e-13,
+            "{q}"
+        );
     }
 }

@@ -155,7 +155,10 @@ fn von_karman_spectra_match_their_approximations_and_the_exact_forms() {
         for lo in [0.01, 0.1, 0.3, 1.0, 3.0, 10.0] {
             let om = lo / 100.0;
             let r = f.spectrum(om) / turbulence::spectrum(SpectrumModel::VonKarman, &sc, k, om);
-            assert!((r - 1.0).abs() < 0.035, "component {k} at L Omega = {lo}: ratio {r}");
+            assert!(
+                (r - 1.0).abs() < 0.035,
+                "component {k} at L Omega = {lo}: ratio {r}"
+            );
         }
     }
     // (b) The generated record follows the approximations: variance 0.9687 σ² (u) and 0.9623 σ²
@@ -212,16 +215,16 @@ fn intensities_and_scales_follow_mil_f_8785c() {
         .unwrap();
     assert!((s.length_m[0] - 2500.0 * 0.3048).abs() < 1e-9);
     // Severe (10⁻⁵) at 3750 ft exactly: 23.0 ft/s.
-    let s = turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Severe, 3750.0 * 0.3048)
-        .unwrap();
+    let s =
+        turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Severe, 3750.0 * 0.3048).unwrap();
     assert!((s.sigma_m_s[2] - 23.0 * 0.3048).abs() < 1e-12);
     // Between 1000 and 2000 ft: halfway between the two models' values.
-    let a = turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 1000.0 * 0.3048)
-        .unwrap();
-    let b = turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 2000.0 * 0.3048)
-        .unwrap();
-    let c = turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 1500.0 * 0.3048)
-        .unwrap();
+    let a =
+        turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 1000.0 * 0.3048).unwrap();
+    let b =
+        turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 2000.0 * 0.3048).unwrap();
+    let c =
+        turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 1500.0 * 0.3048).unwrap();
     assert!((c.sigma_m_s[2] - 0.5 * (a.sigma_m_s[2] + b.sigma_m_s[2])).abs() < 1e-12);
     // Outside the standard's range: none.
     assert!(turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Light, 1.0).is_none());
@@ -320,7 +323,10 @@ fn the_shear_profiles_follow_their_laws() {
     });
     for h in [0.5, 10.0, 50.0, 300.0] {
         let want = 10.0 * (h / 10.0f64).powf(1.0 / 7.0);
-        assert!((at(&f, h).wind_ned_m_s.y - want).abs() < 1e-12 * want.max(1.0), "{h}");
+        assert!(
+            (at(&f, h).wind_ned_m_s.y - want).abs() < 1e-12 * want.max(1.0),
+            "{h}"
+        );
     }
     assert_eq!(at(&f, -1.0).wind_ned_m_s, Vector3::zeros());
     f.profile = Some(WindProfile::Log {
@@ -329,7 +335,10 @@ fn the_shear_profiles_follow_their_laws() {
     });
     for h in [0.5, 10.0, 50.0, 300.0] {
         let want = 10.0 * (h / 0.03f64).ln() / (10.0f64 / 0.03).ln();
-        assert!((at(&f, h).wind_ned_m_s.y - want).abs() < 1e-12 * want, "{h}");
+        assert!(
+            (at(&f, h).wind_ned_m_s.y - want).abs() < 1e-12 * want,
+            "{h}"
+        );
     }
     // A horizontal wind's shear does not accelerate the air ((w·∇)W = w_down dW/d(down) = 0);
     // with an upward gust of 2 m/s there, Dw/Dt = -w_down dW/dh = 2 dW/dh (log law:
@@ -469,8 +478,16 @@ fn an_upward_gust_pitches_the_nose_up_at_the_cv_and_down_at_the_fins() {
     }
     let at_cv = 5.0 + 5.0 / v;
     let at_fins = 5.0 + (-xf + 5.0) / v;
-    assert!(dq(at_cv) > 0.0, "nose up with the gust at the CV: {}", dq(at_cv));
-    assert!(dq(at_fins) < 0.0, "nose down with the gust at the fins: {}", dq(at_fins));
+    assert!(
+        dq(at_cv) > 0.0,
+        "nose up with the gust at the CV: {}",
+        dq(at_cv)
+    );
+    assert!(
+        dq(at_fins) < 0.0,
+        "nose down with the gust at the fins: {}",
+        dq(at_fins)
+    );
     // Flown: q leaves its trim value only after the front reaches the CV, first nose up.
     let plan = InputPlan {
         base: u0,
@@ -501,5 +518,8 @@ fn an_upward_gust_pitches_the_nose_up_at_the_cv_and_down_at_the_fins() {
     })
     .unwrap();
     let (t1, d1) = first.expect("the gust moves q");
-    assert!(t1 <= 5.0 + 0.02 + 1e-9 && d1 > 0.0, "first change at {t1} s: {d1}");
+    assert!(
+        t1 <= 5.0 + 0.02 + 1e-9 && d1 > 0.0,
+        "first change at {t1} s: {d1}"
+    );
 }

@@ -290,7 +290,12 @@ pub fn prepare(
                 .map_err(|e| InputError(e.to_string()))?;
             for (p, _) in &rows[0].1 {
                 if p == SEED_COLUMN {
-                    if scenarios[0].air.as_ref().and_then(|a| a.turbulence).is_none() {
+                    if scenarios[0]
+                        .air
+                        .as_ref()
+                        .and_then(|a| a.turbulence)
+                        .is_none()
+                    {
                         return Err(InputError(format!(
                             "{path}: column `{p}`: scenario {} has no [turbulence] block to seed",
                             scenarios[0].spec.name
@@ -309,7 +314,7 @@ pub fn prepare(
                 for (p, x) in ov {
                     if p != SEED_COLUMN {
                         overrides.push((p, x));
-                    } else if x >= 0.0 && x <= 9_007_199_254_740_992.0 && x.fract() == 0.0 {
+                    } else if (0.0..=9_007_199_254_740_992.0).contains(&x) && x.fract() == 0.0 {
                         seed = Some(x as u64);
                     } else {
                         return Err(InputError(format!(

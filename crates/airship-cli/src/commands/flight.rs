@@ -1094,11 +1094,20 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, None, initial, duration_s, interval_s, w, progress, |observe| {
-        sim::simulate_sampled(
-            m, initial, plan, integrator, duration_s, interval_s, observe,
-        )
-    })
+    record_csv_by(
+        m,
+        None,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| {
+            sim::simulate_sampled(
+                m, initial, plan, integrator, duration_s, interval_s, observe,
+            )
+        },
+    )
 }
 
 /// As [`record_csv_with`], flying in a scenario's air; the rows carry its wind at the CV.
@@ -1166,9 +1175,18 @@ pub fn record_csv_with<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, None, initial, duration_s, interval_s, w, progress, |observe| {
-        sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
-    })
+    record_csv_by(
+        m,
+        None,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| {
+            sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
+        },
+    )
 }
 
 type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;

@@ -73,13 +73,17 @@ impl CrossflowStations {
             x_m: std::array::from_fn(|j| hull.x_of(eps0 + (j as f64 + 0.5) * h)),
             int_ds: std::array::from_fn(|j| hull.area(ends(j).1) - hull.area(ends(j).0)),
             int_ds_x: std::array::from_fn(|j| {
-                quad::integrate(ends(j).0, ends(j).1, k, |e| hull.area_slope(e) * hull.x_of(e))
+                quad::integrate(ends(j).0, ends(j).1, k, |e| {
+                    hull.area_slope(e) * hull.x_of(e)
+                })
             }),
             int_2r: std::array::from_fn(|j| {
                 quad::integrate(ends(j).0, ends(j).1, k, |e| 2.0 * hull.radius(e))
             }),
             int_2r_x: std::array::from_fn(|j| {
-                quad::integrate(ends(j).0, ends(j).1, k, |e| 2.0 * hull.radius(e) * hull.x_of(e))
+                quad::integrate(ends(j).0, ends(j).1, k, |e| {
+                    2.0 * hull.radius(e) * hull.x_of(e)
+                })
             }),
         };
         CrossflowStations {
