@@ -90,7 +90,9 @@ enum Command {
     /// every force term, then the raw commands and a saturation column) and
     /// DIR/response.svg/.png. A scenario with [turn_sweep] gives the steady-turn table instead
     /// (DIR/turn_sweep.csv/.svg/.png with --out). SCENARIO is a file or a built-in name
-    /// (elevator_doublet, rudder_step, steady_turns, lotte_release).
+    /// (elevator_doublet, rudder_step, steady_turns, lotte_release, moderate_turbulence). A
+    /// scenario's [turbulence], [[gusts]] and [wind_profile] fly it through a frozen turbulence
+    /// field, discrete gusts and shear (the CSV then ends with the wind at the CV).
     Simulate {
         scenario: Option<String>,
         /// Output directory (nothing is written without it).
@@ -226,7 +228,8 @@ enum Command {
         /// Scenario files or built-in names (default: the elevator doublet).
         scenarios: Vec<String>,
         /// CSV: optional `run` column, then dotted vehicle fields (mass.total_kg, mass.cg_m[2],
-        /// fins[*].stall_angle_deg, ...), one row of values per run.
+        /// fins[*].stall_angle_deg, ...), one row of values per run; a `turbulence.seed` column
+        /// sets the scenario's turbulence seed per run (a dispersion over turbulence).
         #[arg(long)]
         variations: Option<String>,
         #[arg(long, allow_hyphen_values = true)]

@@ -1087,6 +1087,31 @@ fn batch<'py>(
                     scenarios.len() - 1
                 }
             };
+            // A `turbulence.seed` override seeds the scenario's turbulence, as the CLI's
+            // variations column does; it must be a whole number in 0..2^53.
+            let mut seed = None;
+            let mut rest = Vec::with_capacity(overrides.len());
+            for (p, x) in overrides {
+                if p != cli_batch::SEED_COLUMN {
+                    rest.push((p, x));
+                } else if scenarios[index]
+                    .air
+                    .as_ref()
+                    .and_then(|a| a.turbulence)
+                    .is_none()
+                {
+                    return Err(PyValueError::new_err(format!(
+                        "jobs[{k}]: override `{p}`: the scenario has no [turbulence] block to seed"
+                    )));
+                } else if (0.0..=9_007_199_254_740_992.0).contains(&x) && x.fract() == 0.0 {
+                    seed = Some(x as u64);
+                } else {
+                    return Err(PyValueError::new_err(format!(
+                        "jobs[{k}]: override `{p}`: {x} is not a whole number in 0..2^53"
+                    )));
+                }
+            }
+            let overrides = rest;
             // Every override path is checked against the vehicle before anything runs.
             if !overrides.is_empty() {
                 let base: toml::Value = toml::from_str(&scenarios[index].vehicle_source.text)
@@ -1102,6 +1127,7 @@ fn batch<'py>(
                 id: id.unwrap_or_else(|| (k + 1).to_string()),
                 scenario: index,
                 overrides,
+                seed,
             });
         }
         let pool = rayon::ThreadPoolBuilder::new()
