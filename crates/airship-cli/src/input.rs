@@ -101,6 +101,40 @@ pub fn load_vehicle(arg: Option<&str>) -> Result<(VehicleSpec, Model), InputErro
     Ok((spec, model))
 }
 
+/// The model at `--altitude` (m), if given. A vehicle in the standard atmosphere is rebuilt at
+/// that altitude's density (and its gas's state there). A vehicle with a fixed
+/// `air_density_kg_m3` is flown in the standard day's air at that altitude instead, and a note on
+/// stderr says so (the flag acts; the vehicle file says nothing about altitude).
+pub fn at_altitude(m: Model, altitude_m: Option<f64>) -> Result<Model, InputError> {
+    use airship_core::atmosphere::{MAX_ALTITUDE_M, MIN_ALTITUDE_M};
+    let Some(h) = altitude_m else {
+        return Ok(m);
+    };
+    if !h.is_finite() || !(MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&h) {
+        return Err(InputError(format!(
+            "--altitude: {h} m is outside the standard atmosphere's range {MIN_ALTITUDE_M}..{MAX_ALTITUDE_M} m"
+        )));
+    }
+    let built = if m.atmosphere().is_fixed() {
+        let mut spec = m.spec().clone();
+        let fixed = m.air_density_kg_m3();
+        spec.environment.air_density_kg_m3 = None;
+        spec.environment.atmosphere = Some(airship_core::vehicle::AtmosphereKind::Isa);
+        let isa = Model::new_at_altitude(&spec, h);
+        if let Ok(isa) = &isa {
+            crate::warn!(
+                "note: vehicle {} has a fixed air density ({fixed} kg/m^3); --altitude {h} takes the standard atmosphere's {:.5} kg/m^3 there (standard day)",
+                spec.name,
+                isa.air_density_kg_m3()
+            );
+        }
+        isa
+    } else {
+        m.at_altitude(h)
+    };
+    built.map_err(|e| InputError(format!("--altitude {h}: field `{}`: {}", e.field, e.message)))
+}
+
 /// Split "fins[1].control.chord_ratio" into [("fins", Some(1)), ("control", None), ...].
 fn segments(path: &str) -> Vec<(String, Option<usize>)> {
     path.split('.')

@@ -39,6 +39,11 @@ enum Command {
     /// Print the resolved vehicle: geometry, volume, CV, mass, fins, thrusters, environment.
     Vehicle {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000): report the air there and the static balance (buoyancy,
+        /// weight, heaviness; with [gas] the gas, ballonet fill and pressure height). A vehicle with
+        /// a fixed air_density_kg_m3 takes the standard day's air there (a note on stderr).
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         #[arg(long)]
         json: bool,
     },
@@ -51,6 +56,11 @@ enum Command {
     /// Every force term, by name, at a steady condition (no rotation, level attitude).
     Forces {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         /// Airspeed (m/s, or e.g. 25kt).
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
         speed: SpeedArg,
@@ -129,6 +139,11 @@ enum Command {
     /// and `unstable` [{re, im, block, doubling_time_s, frequency_rad_s}].
     Trim {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
         speed: SpeedArg,
         /// Climb angle (deg, -89..89).
@@ -153,6 +168,11 @@ enum Command {
     /// null for an angle without a turn).
     Turn {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
         speed: SpeedArg,
         /// A:B:STEP in degrees, e.g. -30:30:5.
@@ -169,6 +189,11 @@ enum Command {
     /// D.csv, linear_model.json and linear_model.m (Octave/MATLAB).
     Linearize {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
         speed: SpeedArg,
         #[arg(long)]
@@ -182,6 +207,11 @@ enum Command {
     /// reported and skipped, and the exit code is 3.
     Modes {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         /// A:B:STEP in m/s, e.g. 0:30:1.
         #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
         speeds: Sweep,
@@ -196,6 +226,11 @@ enum Command {
     /// output is refused (its magnitude would be -inf dB).
     Bode {
         vehicle: Option<String>,
+        /// Altitude (m, -5000..51000; geometric, = -down): the model at that altitude's air
+        /// (standard atmosphere; a vehicle with a fixed air_density_kg_m3 takes the standard day's
+        /// air there, with a note on stderr) and, with [gas], the gas's state there.
+        #[arg(long, allow_hyphen_values = true)]
+        altitude: Option<f64>,
         #[arg(long, value_parser = parse_speed_arg, allow_hyphen_values = true)]
         speed: SpeedArg,
         /// elevator, rudder, aileron, thrust or vectoring.
@@ -237,6 +272,21 @@ enum Command {
         /// Output directory (without it the summary is printed on stdout).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// The International Standard Atmosphere (ISO 2533 / US Standard Atmosphere 1976) at each
+    /// altitude: temperature, pressure, density, speed of sound. JSON: arrays `altitude_m`,
+    /// `temperature_k`, `pressure_pa`, `density_kg_m3`, `speed_of_sound_m_s`. Altitudes outside
+    /// -5000..51000 m are refused.
+    Atmosphere {
+        /// A:B:STEP in metres (geometric altitude), e.g. 0:20000:1000.
+        #[arg(long, value_parser = parse_sweep, allow_hyphen_values = true)]
+        altitudes: Sweep,
+        /// Temperature offset from the standard day (K, -100..100): the temperature shifts at
+        /// every altitude, the pressure stays the standard day's.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        temperature_offset: f64,
+        #[arg(long)]
+        json: bool,
     },
     /// Check the model against every closed form and published claim we can test (Lamb's factors,
     /// thin-plate fins, flap theory, pendulum, vacuum, wind; the paper's Table 1, Eq. 31, the
@@ -303,8 +353,13 @@ fn finite_arg(name: &str, v: f64) -> Result<f64, InputError> {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
-        Command::Vehicle { vehicle, json } => {
+        Command::Vehicle {
+            vehicle,
+            altitude,
+            json,
+        } => {
             let (spec, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             Ok(commands::model::vehicle(&spec, &m, json)?)
         }
         Command::AddedMass { vehicle, json } => {
@@ -313,6 +368,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Forces {
             vehicle,
+            altitude,
             speed,
             alpha,
             beta,
@@ -326,6 +382,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 ranged_arg("beta", beta, -90.0, 90.0, "deg")?,
             );
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             let inputs = Inputs {
                 elevator_rad: ranged_arg("elevator", elevator, -360.0, 360.0, "deg")?.to_radians(),
                 rudder_rad: ranged_arg("rudder", rudder, -360.0, 360.0, "deg")?.to_radians(),
@@ -389,6 +446,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         ),
         Command::Trim {
             vehicle,
+            altitude,
             speed,
             climb,
             turn_rate,
@@ -401,30 +459,36 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             let aids = parse_aids(&trim_aid)?;
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             Ok(commands::flight::trim_cmd(
                 &m, speed.m_s, climb, turn, &aids, json,
             )?)
         }
         Command::Linearize {
             vehicle,
+            altitude,
             speed,
             json,
             out,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             commands::linear::linearize_cmd(&m, &speed, out.as_deref(), json)
         }
         Command::Modes {
             vehicle,
+            altitude,
             speeds,
             json,
             out,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             commands::linear::modes_cmd(&m, &speeds.0, out.as_deref(), json)
         }
         Command::Bode {
             vehicle,
+            altitude,
             speed,
             input,
             output,
@@ -450,6 +514,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 return Err(InputError("--points: between 2 and 100000".into()).into());
             }
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             commands::linear::bode_cmd(
                 &m,
                 &speed,
@@ -462,13 +527,23 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Turn {
             vehicle,
+            altitude,
             speed,
             rudder,
             out,
             json,
         } => {
             let (_, m) = input::load_vehicle(vehicle.as_deref())?;
+            let m = input::at_altitude(m, altitude)?;
             commands::flight::turn_cmd(&m, &speed, &rudder.0, out.as_deref(), json)
+        }
+        Command::Atmosphere {
+            altitudes,
+            temperature_offset,
+            json,
+        } => {
+            let dt = ranged_arg("temperature-offset", temperature_offset, -100.0, 100.0, "K")?;
+            Ok(commands::model::atmosphere_cmd(&altitudes.0, dt, json)?)
         }
         Command::Validate { json, out } => {
             let code = commands::validate::validate_cmd(out.as_deref(), json)?;

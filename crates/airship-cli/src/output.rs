@@ -28,6 +28,43 @@ macro_rules! warn {
     }};
 }
 
+/// For a vehicle in the standard atmosphere, the altitude and density its model was built at
+/// (`altitude_m`, `air_density_kg_m3`); nothing for a fixed density, whose outputs stay as they
+/// were.
+pub fn add_air(v: &mut Value, m: &airship_core::Model) {
+    if !m.atmosphere().is_fixed() {
+        v["altitude_m"] = Value::from(m.altitude_m());
+        v["air_density_kg_m3"] = Value::from(m.air_density_kg_m3());
+    }
+}
+
+/// The text line of [`add_air`] (empty for a fixed density).
+pub fn air_line(m: &airship_core::Model) -> String {
+    if m.atmosphere().is_fixed() {
+        String::new()
+    } else {
+        format!(
+            "air      {:.5} kg/m^3 at {} m ({})\n",
+            m.air_density_kg_m3(),
+            m.altitude_m(),
+            atmosphere_name(m.atmosphere())
+        )
+    }
+}
+
+/// "ISA", "ISA +10 K", or "fixed density".
+pub fn atmosphere_name(a: &airship_core::atmosphere::Atmosphere) -> String {
+    match *a {
+        airship_core::atmosphere::Atmosphere::Isa {
+            temperature_offset_k: dt,
+        } if dt == 0.0 => "ISA".into(),
+        airship_core::atmosphere::Atmosphere::Isa {
+            temperature_offset_k: dt,
+        } => format!("ISA {dt:+} K"),
+        airship_core::atmosphere::Atmosphere::Fixed { .. } => "fixed density".into(),
+    }
+}
+
 pub fn emit(as_json: bool, v: &Value, text: impl FnOnce() -> String) {
     if as_json {
         out(&(serde_json::to_string_pretty(v).expect("json") + "\n"));

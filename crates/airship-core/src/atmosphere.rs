@@ -130,12 +130,25 @@ impl Atmosphere {
     /// is returned, so that a simulation straying out of range never produces NaN; callers that
     /// must refuse such altitudes check [`Atmosphere::at`] first.
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        self.at_clamped(altitude_m).density_kg_m3
+    }
+
+    /// The air at a geometric altitude (m), the nearest end's outside the evaluated range (a NaN
+    /// altitude takes sea level). A temperature offset that leaves no positive temperature gives
+    /// zero density and pressure at the offset temperature clamped to 1 K (validation refuses
+    /// such offsets; this only keeps the result finite).
+    pub fn at_clamped(&self, altitude_m: f64) -> AirState {
         let clamped = if altitude_m.is_nan() {
             0.0
         } else {
             altitude_m.clamp(MIN_ALTITUDE_M, MAX_ALTITUDE_M)
         };
-        self.at(clamped).map_or(0.0, |s| s.density_kg_m3)
+        self.at(clamped).unwrap_or(AirState {
+            temperature_k: 1.0,
+            pressure_pa: 0.0,
+            density_kg_m3: 0.0,
+            speed_of_sound_m_s: 0.0,
+        })
     }
 
     /// Whether the density is the same at every altitude.

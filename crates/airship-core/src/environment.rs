@@ -5,6 +5,7 @@
 //! and axial drag). [`SteadyAir`], uniform density and a steady wind, is the default: the vehicle
 //! file's `[environment]`, and with it every result is bit for bit what it was before the seam.
 
+use crate::atmosphere::{Atmosphere, R_AIR_J_KG_K, T0_K};
 use nalgebra::Vector3;
 
 /// The air at one point and instant.
@@ -21,16 +22,23 @@ pub struct AirSample {
     /// the pressure gradient the air exerts on the displaced volume and the added-mass reaction
     /// (docs/model.md, "Environment").
     pub wind_acceleration_ned_m_s2: Vector3<f64>,
+    /// Static pressure (Pa): what the lifting gas's volume follows.
+    pub pressure_pa: f64,
+    /// Temperature (K).
+    pub temperature_k: f64,
 }
 
 impl AirSample {
-    /// Still air of a density.
+    /// Still air of a density, at the standard sea-level temperature and the pressure that
+    /// gives that density there (as [`Atmosphere::Fixed`]).
     pub fn still(density_kg_m3: f64) -> AirSample {
         AirSample {
             density_kg_m3,
             wind_ned_m_s: Vector3::zeros(),
             wind_rate_ned_m_s2: Vector3::zeros(),
             wind_acceleration_ned_m_s2: Vector3::zeros(),
+            pressure_pa: density_kg_m3 * R_AIR_J_KG_K * T0_K,
+            temperature_k: T0_K,
         }
     }
 }
@@ -72,6 +80,36 @@ impl Environment for SteadyAir {
         }
     }
     #[inline(always)]
+    fn is_uniform(&self) -> bool {
+        true
+    }
+}
+
+/// The vehicle file's `[environment]` with `atmosphere = "isa"`: the standard atmosphere by
+/// altitude (−down of the position) and a steady wind. Within the hull's height the density
+/// changes by about 1e-4 per metre (0.15 % across a 15 m hull), so the air is sampled once, at the
+/// CV, for the whole vehicle (`is_uniform`). Outside −5..51 km the nearest end's air is taken
+/// ([`Atmosphere::at_clamped`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StandardAir {
+    /// The atmosphere (a fixed density gives [`SteadyAir`]'s air).
+    pub atmosphere: Atmosphere,
+    /// Velocity of the air, NED (m/s).
+    pub wind_ned_m_s: Vector3<f64>,
+}
+
+impl Environment for StandardAir {
+    #[inline]
+    fn air(&self, position_ned_m: &Vector3<f64>, _time_s: f64) -> AirSample {
+        let a = self.atmosphere.at_clamped(-position_ned_m.z);
+        AirSample {
+            wind_ned_m_s: self.wind_ned_m_s,
+            pressure_pa: a.pressure_pa,
+            temperature_k: a.temperature_k,
+            ..AirSample::still(a.density_kg_m3)
+        }
+    }
+    #[inline]
     fn is_uniform(&self) -> bool {
         true
     }

@@ -579,10 +579,13 @@ impl Model {
             2.0 * (q.j * q.k + q.w * q.i),
             q.w * q.w - q.i * q.i - q.j * q.j + q.k * q.k,
         );
-        sink.add(
-            Term::Gravity,
-            gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down),
-        );
+        let mut weight = gravity::gravity(self.mass_kg, self.g, &self.cg_m, &down);
+        if let (Some(gas), false) = (&self.gas, own_density) {
+            // Air of another density than the model's: the ballonets hold another mass of air
+            // (and above the pressure height some gas is vented).
+            weight += gas.weight_change(cv.temperature_k, cv.pressure_pa, rho, self.g, &down);
+        }
+        sink.add(Term::Gravity, weight);
         let mut buoyancy = gravity::buoyancy(rho, self.g, self.hull.volume_m3, &down);
         if !steady_air {
             buoyancy.force +=

@@ -16,6 +16,7 @@ pub mod error;
 pub mod factors;
 pub(crate) mod fastmath;
 pub mod fin;
+pub mod gas;
 pub mod hull;
 pub mod limits;
 pub mod linear;
@@ -29,7 +30,7 @@ pub mod terms;
 pub mod trim;
 pub mod vehicle;
 
-pub use environment::{AirSample, Environment, SteadyAir};
+pub use environment::{AirSample, Environment, StandardAir, SteadyAir};
 pub use eom::{ControlCache, Inputs, State, StateDot, Term, TermSink, Terms};
 pub use error::Error;
 pub use model::Model;

@@ -1,7 +1,9 @@
 //! A resolved vehicle: everything that depends only on geometry, mass and environment, computed
 //! once, so that evaluating the equations of motion is a handful of arithmetic per term.
 
-use crate::environment::SteadyAir;
+use crate::atmosphere::{AirState, Atmosphere, MAX_ALTITUDE_M, MIN_ALTITUDE_M};
+use crate::environment::{StandardAir, SteadyAir};
+use crate::gas::{Gas, GasState};
 use crate::factors::{self, EtaDCurve, LambFactors};
 use crate::fin::FinGeometry;
 use crate::hull::Hull;
@@ -98,6 +100,67 @@ pub struct Model {
     /// This model's identity (unique per `Model::new`), so a [`crate::ControlCache`] filled
     /// for another model is never reused for this one.
     pub(crate) id: u64,
+    /// The air the vehicle file describes (fixed density or ISA).
+    pub(crate) atmosphere: Atmosphere,
+    /// The altitude (m) the density-dependent quantities and the gas were built for.
+    pub(crate) altitude_m: f64,
+    /// The lifting gas, with its state at `altitude_m` (the part of `mass_kg` it accounts for).
+    pub(crate) gas: Option<GasModel>,
+}
+
+/// The lifting gas of a model and its state where the model was built: the gas and ballonet
+/// air in the model's mass, from which a simulation's other altitudes differ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GasModel {
+    /// The gas and ballonets.
+    pub gas: Gas,
+    /// Their state at the model's altitude.
+    pub built: GasState,
+}
+
+impl GasModel {
+    /// The change of the weight (N, at the CV and the ballonets' centroid) in air of another
+    /// temperature (K), pressure (Pa) and density (kg/m^3) than the model's: the ballonet air
+    /// blown out or taken in, and the gas vented above the pressure height.
+    #[inline]
+    pub fn weight_change(
+        &self,
+        temperature_k: f64,
+        pressure_pa: f64,
+        density_kg_m3: f64,
+        g: f64,
+        down: &Vector3<f64>,
+    ) -> crate::terms::Wrench {
+        let now = self
+            .gas
+            .state(temperature_k, pressure_pa, density_kg_m3);
+        let air = (now.ballonet_air_kg - self.built.ballonet_air_kg) * g * down;
+        let gas = (now.gas_mass_kg - self.built.gas_mass_kg) * g * down;
+        crate::terms::Wrench {
+            force: air + gas,
+            moment: self.gas.ballonet_centroid_m.cross(&air),
+        }
+    }
+}
+
+/// The static balance at one altitude: buoyancy of the hull's displaced air against the weight
+/// of the whole vehicle with its gas and ballonet air there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticBalance {
+    /// The altitude (m).
+    pub altitude_m: f64,
+    /// The air there.
+    pub air: AirState,
+    /// Buoyancy rho g V_hull (N).
+    pub buoyancy_n: f64,
+    /// Mass with gas and ballonet air there (kg).
+    pub mass_kg: f64,
+    /// Weight m g (N).
+    pub weight_n: f64,
+    /// Heaviness, weight minus buoyancy (N): positive is heavy, negative is light (static lift).
+    pub heaviness_n: f64,
+    /// The gas there, if the vehicle has a `[gas]` block.
+    pub gas: Option<GasState>,
 }
 
 /// Source of [`Model`] identities.
@@ -177,6 +240,115 @@ fn station_err(field: String, what: &str, x: f64, station: f64, hull: &Hull) -> 
             hull.cv_from_nose_m
         ),
     )
+}
+
+/// The `[gas]` block in the body frame: the mixture's gas constant, the gas mass (given, or from
+/// the ballonets' fill at its altitude), the envelope (at most the hull's volume) and the
+/// ballonets' volume and centroid.
+fn resolve_gas(
+    gs: &crate::gas::GasSpec,
+    spec: &VehicleSpec,
+    hull: &Hull,
+    atm: &Atmosphere,
+) -> Result<Gas, SpecError> {
+    let molar = match gs.gas {
+        Some(crate::gas::LiftingGas::Helium) => crate::gas::M_HELIUM_KG_MOL,
+        Some(crate::gas::LiftingGas::Hydrogen) => crate::gas::M_HYDROGEN_KG_MOL,
+        None => gs.molar_mass_kg_mol.unwrap_or(0.0),
+    };
+    let r_gas = Gas::mixture_r(molar, gs.purity.unwrap_or(1.0));
+    let envelope = gs.envelope_volume_m3.unwrap_or(hull.volume_m3);
+    // The hull's profile is the outside of the envelope: 0.1 % allows a volume rounded from it.
+    if envelope > hull.volume_m3 * 1.001 {
+        return Err(spec_err(
+            "gas.envelope_volume_m3",
+            format!(
+                "{} m^3 exceeds the hull's volume {:.1} m^3 (the envelope lies within the hull)",
+                show(envelope),
+                hull.volume_m3
+            ),
+        ));
+    }
+    let ballonets: f64 = gs.ballonets.iter().map(|b| b.volume_m3).sum();
+    if ballonets >= envelope {
+        return Err(spec_err(
+            "gas.ballonets",
+            format!(
+                "their volume, {} m^3 in all, must be less than the envelope's {:.1} m^3",
+                show(ballonets),
+                envelope
+            ),
+        ));
+    }
+    let cv = hull.cv_from_nose_m;
+    let mut centroid = Vector3::zeros();
+    for (i, b) in gs.ballonets.iter().enumerate() {
+        let p = Vector3::from(spec.datum.position_to_cv(b.position_m, cv));
+        let station = cv - p.x;
+        let r = (p.y * p.y + p.z * p.z).sqrt();
+        if !(0.0..=hull.length_m).contains(&station) || r > 0.5 * spec.hull.max_diameter_m {
+            return Err(spec_err(
+                format!("gas.ballonets[{i}].position_m"),
+                format!(
+                    "({:.3}, {:.3}, {:.3}) m lies outside the hull's enclosing cylinder \
+                     (stations 0..{} m, radius {} m): a ballonet is inside the envelope",
+                    p.x,
+                    p.y,
+                    p.z,
+                    hull.length_m,
+                    0.5 * spec.hull.max_diameter_m
+                ),
+            ));
+        }
+        centroid += p * (b.volume_m3 / ballonets);
+    }
+    let mass = match (gs.mass_kg, gs.ballonet_fill) {
+        (Some(m), _) => m,
+        (None, fill) => {
+            let h = gs.fill_altitude_m.unwrap_or(0.0);
+            let a = atm.at(h).ok_or_else(|| {
+                spec_err(
+                    "gas.fill_altitude_m",
+                    "the temperature offset makes the air colder than 0 K there",
+                )
+            })?;
+            let v_gas = envelope - fill.unwrap_or(0.0) * ballonets;
+            a.pressure_pa * v_gas / (r_gas * (a.temperature_k + gs.superheat_k))
+        }
+    };
+    Ok(Gas {
+        r_gas_j_kg_k: r_gas,
+        mass_kg: mass,
+        superheat_k: gs.superheat_k,
+        envelope_volume_m3: envelope,
+        ballonet_volume_m3: ballonets,
+        ballonet_centroid_m: centroid,
+    })
+}
+
+/// Add the gas (at the CV) and the ballonet air (at the ballonets' centroid) to the mass: point
+/// masses (docs/model.md, "Lifting gas and ballonets", for why no inertia of their own).
+fn add_gas_mass(mp: &mut ResolvedMass, gas: &Gas, st: &GasState) {
+    let (mg, mb, rb) = (st.gas_mass_kg, st.ballonet_air_kg, gas.ballonet_centroid_m);
+    let m = mp.total_kg + mg + mb;
+    let cg = (mp.cg_m * mp.total_kg + rb * mb) / m;
+    mp.inertia_cv_kg_m2 += steiner(mb, &rb);
+    mp.inertia_cg_kg_m2 = mp.inertia_cv_kg_m2 - steiner(m, &cg);
+    mp.total_kg = m;
+    mp.cg_m = cg;
+    if !mp.components.is_empty() {
+        for (name, mass, pos) in [
+            ("lifting gas", mg, Vector3::zeros()),
+            ("ballonet air", mb, rb),
+        ] {
+            mp.components.push(ComponentMass {
+                name: name.into(),
+                mass_kg: mass,
+                position_m: pos,
+                inertia_kg_m2: Matrix3::zeros(),
+            });
+        }
+    }
 }
 
 fn resolve_mass(spec: &VehicleSpec, hull: &Hull) -> Result<ResolvedMass, SpecError> {
@@ -430,6 +602,20 @@ impl Model {
     /// Validate a vehicle and precompute everything that depends only on its geometry, mass and
     /// air; the error names the field responsible.
     pub fn new(spec: &VehicleSpec) -> Result<Model, SpecError> {
+        Model::build(spec, 0.0, None)
+    }
+
+    /// As [`Model::new`], at a geometric altitude (m): the density there (for ISA; a fixed
+    /// density stays) and the gas's state there. Outside −5..51 km it is refused.
+    pub fn new_at_altitude(spec: &VehicleSpec, altitude_m: f64) -> Result<Model, SpecError> {
+        Model::build(spec, altitude_m, None)
+    }
+
+    fn build(
+        spec: &VehicleSpec,
+        altitude_m: f64,
+        density_kg_m3: Option<f64>,
+    ) -> Result<Model, SpecError> {
         spec.validate()?;
         let hull = Hull::new(
             spec.hull.length_m,
@@ -467,11 +653,31 @@ impl Model {
             ));
         }
         let env = &spec.environment;
-        let rho = env.air_density_kg_m3;
+        let atmosphere = env.atmosphere();
+        let air = atmosphere.at(altitude_m).ok_or_else(|| {
+            spec_err(
+                "altitude_m",
+                format!(
+                    "{} m is outside the standard atmosphere's range {MIN_ALTITUDE_M}..{MAX_ALTITUDE_M} m \
+                     (or the temperature offset makes the air colder than 0 K there)",
+                    show(altitude_m)
+                ),
+            )
+        })?;
+        let rho = density_kg_m3.unwrap_or(air.density_kg_m3);
         let lamb = factors::lamb(hull.fineness());
         let ae = &spec.aerodynamics;
 
-        let mp = resolve_mass(spec, &hull)?;
+        let mut mp = resolve_mass(spec, &hull)?;
+        let gas = match &spec.gas {
+            None => None,
+            Some(gs) => {
+                let gas = resolve_gas(gs, spec, &hull, &atmosphere)?;
+                let built = gas.state(air.temperature_k, air.pressure_pa, air.density_kg_m3);
+                add_gas_mass(&mut mp, &gas, &built);
+                Some(GasModel { gas, built })
+            }
+        };
         let (m, cg, inertia_cv) = (mp.total_kg, mp.cg_m, mp.inertia_cv_kg_m2);
         let mut mass_matrix = Matrix6::zeros();
         mass_matrix
@@ -730,6 +936,9 @@ impl Model {
                 .collect(),
             mass_components: mp.components,
             hull,
+            atmosphere,
+            altitude_m,
+            gas,
         })
     }
 
@@ -846,9 +1055,70 @@ impl Model {
     /// The same vehicle in air of another density: every density-dependent quantity (M_A, M + M_A
     /// and its inverse, the buoyancy) is rebuilt, not scaled after the fact.
     pub fn with_air_density(&self, air_density_kg_m3: f64) -> Result<Model, SpecError> {
-        let mut spec = self.spec.clone();
-        spec.environment.air_density_kg_m3 = air_density_kg_m3;
-        Model::new(&spec)
+        if self.atmosphere.is_fixed() {
+            let mut spec = self.spec.clone();
+            spec.environment.air_density_kg_m3 = Some(air_density_kg_m3);
+            return Model::new(&spec);
+        }
+        Model::build(&self.spec, self.altitude_m, Some(air_density_kg_m3))
+    }
+
+    /// The same vehicle built at another altitude (m): the density there (ISA) and the gas's
+    /// state there; a fixed density stays what it is.
+    pub fn at_altitude(&self, altitude_m: f64) -> Result<Model, SpecError> {
+        Model::build(&self.spec, altitude_m, None)
+    }
+
+    /// The altitude (m) this model was built for (0 unless [`Model::at_altitude`]).
+    pub fn altitude_m(&self) -> f64 {
+        self.altitude_m
+    }
+
+    /// The vehicle file's atmosphere.
+    pub fn atmosphere(&self) -> &Atmosphere {
+        &self.atmosphere
+    }
+
+    /// The lifting gas and its state at the model's altitude, if the vehicle has `[gas]`.
+    pub fn gas(&self) -> Option<&GasModel> {
+        self.gas.as_ref()
+    }
+
+    /// The environment a simulation of this vehicle flies in: [`Model::steady_air`] for a fixed
+    /// density, the standard atmosphere by altitude (with the steady wind) for ISA.
+    pub fn standard_air(&self) -> StandardAir {
+        StandardAir {
+            atmosphere: self.atmosphere,
+            wind_ned_m_s: self.wind_ned,
+        }
+    }
+
+    /// Buoyancy, weight and heaviness at an altitude (m), the gas's state there included; `None`
+    /// outside the atmosphere's range. For a fixed density this is the same at every altitude.
+    pub fn static_balance(&self, altitude_m: f64) -> Option<StaticBalance> {
+        let air = self.atmosphere.at(altitude_m)?;
+        let (mass, gas) = match &self.gas {
+            None => (self.mass_kg, None),
+            Some(gm) => {
+                let st = gm
+                    .gas
+                    .state(air.temperature_k, air.pressure_pa, air.density_kg_m3);
+                // The model's mass holds the gas and ballonet air at its own altitude.
+                let fixed = self.mass_kg - gm.built.gas_mass_kg - gm.built.ballonet_air_kg;
+                (fixed + st.gas_mass_kg + st.ballonet_air_kg, Some(st))
+            }
+        };
+        let buoyancy = air.density_kg_m3 * self.g * self.hull.volume_m3;
+        let weight = mass * self.g;
+        Some(StaticBalance {
+            altitude_m,
+            air,
+            buoyancy_n: buoyancy,
+            mass_kg: mass,
+            weight_n: weight,
+            heaviness_n: weight - buoyancy,
+            gas,
+        })
     }
 
     /// Mass of the displaced air (kg).

@@ -44,6 +44,9 @@ pub struct VehicleSpec {
     pub drag_bodies: Vec<DragBodySpec>,
     /// The air and gravity.
     pub environment: EnvironmentSpec,
+    /// The lifting gas and the ballonets (optional; needs `environment.atmosphere = "isa"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gas: Option<crate::gas::GasSpec>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -417,15 +420,46 @@ pub enum FinAddedMassCoupling {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-/// The air and gravity (`[environment]`).
+/// The air and gravity (`[environment]`): either a fixed `air_density_kg_m3` or
+/// `atmosphere = "isa"` (with an optional `temperature_offset_k`), exactly one of the two.
 pub struct EnvironmentSpec {
-    /// Air density (kg/m^3).
-    pub air_density_kg_m3: f64,
+    /// Air density (kg/m^3), the same at every altitude; absent with `atmosphere`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub air_density_kg_m3: Option<f64>,
+    /// The standard atmosphere instead of a fixed density; absent with `air_density_kg_m3`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atmosphere: Option<AtmosphereKind>,
+    /// With `atmosphere = "isa"`: the temperature offset from the standard day (K), default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature_offset_k: Option<f64>,
     /// Gravitational acceleration (m/s^2).
     pub gravity_m_s2: f64,
     /// Steady wind, the velocity of the air in the NED frame (m/s) (blowing towards).
     #[serde(default)]
     pub wind_ned_m_s: [f64; 3],
+}
+
+/// `[environment] atmosphere`: the only model so far is the standard atmosphere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereKind {
+    /// ISO 2533 / US Standard Atmosphere 1976 (crate::atmosphere).
+    Isa,
+}
+
+impl EnvironmentSpec {
+    /// The atmosphere the vehicle flies in: the fixed density, or the ISA with its offset. Call
+    /// after [`VehicleSpec::validate`] (an invalid combination gives a fixed density of 0).
+    pub fn atmosphere(&self) -> crate::atmosphere::Atmosphere {
+        match (self.atmosphere, self.air_density_kg_m3) {
+            (Some(AtmosphereKind::Isa), _) => crate::atmosphere::Atmosphere::Isa {
+                temperature_offset_k: self.temperature_offset_k.unwrap_or(0.0),
+            },
+            (None, d) => crate::atmosphere::Atmosphere::Fixed {
+                density_kg_m3: d.unwrap_or(0.0),
+            },
+        }
+    }
 }
 
 /// A problem with a vehicle description: the dotted path of the field and what is wrong.
@@ -853,13 +887,151 @@ impl VehicleSpec {
             in_range("aerodynamics.fin_added_mass_efficiency", e, 0.0, 1.0)?;
         }
         let env = &self.environment;
-        non_negative("environment.air_density_kg_m3", env.air_density_kg_m3)?;
+        match (env.air_density_kg_m3, env.atmosphere) {
+            (Some(d), None) => {
+                non_negative("environment.air_density_kg_m3", d)?;
+                if env.temperature_offset_k.is_some() {
+                    return Err(err(
+                        "environment.temperature_offset_k",
+                        "applies to atmosphere = \"isa\" only (the air here has a fixed \
+                         air_density_kg_m3)",
+                    ));
+                }
+            }
+            (None, Some(AtmosphereKind::Isa)) => {
+                // Beyond +-100 K the standard's temperatures leave anything an airship meets
+                // (the coldest recorded surface air is 184 K, ISA - 104 K, at 3.5 km).
+                let dt = env.temperature_offset_k.unwrap_or(0.0);
+                in_range("environment.temperature_offset_k", dt, -100.0, 100.0)?;
+            }
+            (Some(_), Some(_)) => {
+                return Err(err(
+                    "environment.atmosphere",
+                    "give either air_density_kg_m3 (one density at every altitude) or \
+                     atmosphere = \"isa\", not both",
+                ))
+            }
+            (None, None) => {
+                return Err(err(
+                    "environment.air_density_kg_m3",
+                    "missing: give air_density_kg_m3 (one density at every altitude) or \
+                     atmosphere = \"isa\" (the standard atmosphere, optional \
+                     temperature_offset_k)",
+                ))
+            }
+        }
         non_negative("environment.gravity_m_s2", env.gravity_m_s2)?;
         for (k, v) in env.wind_ned_m_s.iter().enumerate() {
             finite(&format!("environment.wind_ned_m_s[{k}]"), *v)?;
         }
+        if let Some(g) = &self.gas {
+            if env.atmosphere.is_none() {
+                return Err(err(
+                    "gas",
+                    "needs environment.atmosphere = \"isa\": the gas's volume follows the \
+                     pressure and temperature, which a fixed air_density_kg_m3 does not give",
+                ));
+            }
+            validate_gas(g)?;
+        }
         Ok(())
     }
+}
+
+/// `[gas]`: one way to name the gas and one to give its amount, values in range (the envelope's
+/// volume against the hull's is checked by `Model::new`, which knows the hull's).
+fn validate_gas(g: &crate::gas::GasSpec) -> Result<(), SpecError> {
+    match (g.gas, g.molar_mass_kg_mol) {
+        (Some(_), Some(_)) => {
+            return Err(err(
+                "gas.molar_mass_kg_mol",
+                "give either gas (helium, hydrogen) or molar_mass_kg_mol, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(err(
+                "gas.gas",
+                "missing: give gas = \"helium\" or \"hydrogen\", or molar_mass_kg_mol",
+            ))
+        }
+        (None, Some(mm)) => {
+            positive("gas.molar_mass_kg_mol", mm)?;
+            if mm >= crate::gas::M_AIR_KG_MOL {
+                return Err(err(
+                    "gas.molar_mass_kg_mol",
+                    format!(
+                        "{} kg/mol is not lighter than air ({} kg/mol): it lifts nothing \
+                         (note the unit: helium is 0.004 kg/mol)",
+                        show(mm),
+                        crate::gas::M_AIR_KG_MOL
+                    ),
+                ));
+            }
+        }
+        (Some(_), None) => {}
+    }
+    if let Some(p) = g.purity {
+        finite("gas.purity", p)?;
+        if !(p > 0.0 && p <= 1.0) {
+            return Err(err(
+                "gas.purity",
+                format!("must lie in (0, 1] (a mole fraction), got {}", show(p)),
+            ));
+        }
+    }
+    match (g.mass_kg, g.ballonet_fill) {
+        (Some(m), None) => {
+            positive("gas.mass_kg", m)?;
+            if g.fill_altitude_m.is_some() {
+                return Err(err(
+                    "gas.fill_altitude_m",
+                    "goes with ballonet_fill only (the gas is given by mass_kg)",
+                ));
+            }
+        }
+        (None, Some(f)) => {
+            in_range("gas.ballonet_fill", f, 0.0, 1.0)?;
+            if let Some(h) = g.fill_altitude_m {
+                in_range(
+                    "gas.fill_altitude_m",
+                    h,
+                    crate::atmosphere::MIN_ALTITUDE_M,
+                    crate::atmosphere::MAX_ALTITUDE_M,
+                )?;
+            }
+        }
+        (Some(_), Some(_)) => {
+            return Err(err(
+                "gas.ballonet_fill",
+                "give either mass_kg or ballonet_fill (with fill_altitude_m), not both",
+            ))
+        }
+        (None, None) => {
+            return Err(err(
+                "gas.mass_kg",
+                "missing: give the gas's mass_kg, or the ballonet_fill at fill_altitude_m",
+            ))
+        }
+    }
+    // Estimate: measured superheats of airship helium in sunshine reach some 20-30 K; beyond
+    // +-100 K is a typo.
+    in_range("gas.superheat_k", g.superheat_k, -100.0, 100.0)?;
+    if let Some(v) = g.envelope_volume_m3 {
+        positive("gas.envelope_volume_m3", v)?;
+    }
+    for (i, b) in g.ballonets.iter().enumerate() {
+        positive(&format!("gas.ballonets[{i}].volume_m3"), b.volume_m3)?;
+        for (k, v) in b.position_m.iter().enumerate() {
+            finite(&format!("gas.ballonets[{i}].position_m[{k}]"), *v)?;
+        }
+    }
+    if g.ballonet_fill.is_some() && g.ballonets.is_empty() {
+        return Err(err(
+            "gas.ballonet_fill",
+            "there are no [[gas.ballonets]] to fill: give mass_kg",
+        ));
+    }
+    Ok(())
 }
 
 /// `[mass]`: finite, positive mass and moments, CG within the hull's enclosing cylinder (its

@@ -165,7 +165,7 @@ fn a_body_as_dense_as_the_air_moves_with_uniformly_accelerating_air() {
     // accelerates with the air and never rotates, whatever M_A couples (the Skyship's fins
     // couple translation and rotation). Without either term it lags.
     let mut spec = common::skyship_spec();
-    let rho = spec.environment.air_density_kg_m3;
+    let rho = spec.environment.air_density_kg_m3.unwrap();
     spec.thrusters.clear();
     spec.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let volume = Model::new(&spec).unwrap().hull().volume_m3;

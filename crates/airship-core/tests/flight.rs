@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 fn neutral(mut s: airship_core::VehicleSpec) -> Model {
     let v = Model::new(&s).unwrap().hull().volume_m3;
-    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3.unwrap() * v;
     Model::new(&s).unwrap()
 }
 
@@ -89,7 +89,7 @@ fn pitch_pendulum_period_matches_the_mass_matrix_closed_form() {
 
 fn vacuum() -> Model {
     let mut s = common::skyship_spec();
-    s.environment.air_density_kg_m3 = 0.0;
+    s.environment.air_density_kg_m3 = Some(0.0);
     s.environment.gravity_m_s2 = 0.0;
     s.mass.as_mut().unwrap().cg_m = [0.4, -0.2, 3.0];
     s.mass.as_mut().unwrap().inertia_kg_m2.ixz = -20000.0;
@@ -711,7 +711,7 @@ fn climb_trim_flies_the_requested_flight_path() {
 /// q(t) = q0 (x) (cos(p t/2), sin(p t/2), 0, 0): x' = A x with eigenvalues +-i p/2.
 fn spin_error(p: f64, tol: f64, duration: f64) -> (f64, sim::SimStats) {
     let mut s = common::skyship_spec();
-    s.environment.air_density_kg_m3 = 0.0;
+    s.environment.air_density_kg_m3 = Some(0.0);
     s.environment.gravity_m_s2 = 0.0;
     s.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let m = Model::new(&s).unwrap();

@@ -369,7 +369,7 @@ fn summed_and_itemised_agree_with_the_new_terms() {
 fn body_drag_is_half_rho_v2_cds_against_the_local_air_with_moment_r_x_f() {
     let spec = nt_like();
     let m = Model::new(&spec).unwrap();
-    let rho = spec.environment.air_density_kg_m3;
+    let rho = spec.environment.air_density_kg_m3.unwrap();
     let r = Vector3::new(2.0, 0.0, 7.0);
     let s = state([10.0, 1.0, -2.0], [0.01, 0.02, -0.03]);
     let t = m.terms(&s, &Inputs::default());

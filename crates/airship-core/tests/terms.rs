@@ -710,7 +710,7 @@ fn flap_centre_of_pressure_and_drag_factor() {
 fn neutral_skyship() -> Model {
     let mut s = common::skyship_spec();
     let v = Model::new(&s).unwrap().hull().volume_m3;
-    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3.unwrap() * v;
     Model::new(&s).unwrap()
 }
 

@@ -222,7 +222,7 @@ fn a_torque_free_axisymmetric_body_in_vacuum_precesses_at_the_closed_form_rate()
     // (q, r) turning in body axes at Omega = (I - I_xx)/I p: q = q0 cos Omega t + r0 sin Omega t,
     // r = r0 cos Omega t - q0 sin Omega t, |(q, r)| constant. RK4 at 0.01 s over 30 s: 1e-8 rad/s.
     let mut s = common::ellipsoid_spec();
-    s.environment.air_density_kg_m3 = 0.0;
+    s.environment.air_density_kg_m3 = Some(0.0);
     s.environment.gravity_m_s2 = 0.0;
     s.mass.as_mut().unwrap().cg_m = [0.0; 3];
     let m = Model::new(&s).unwrap();

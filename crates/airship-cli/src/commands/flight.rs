@@ -3,7 +3,7 @@
 use crate::error::Failure;
 use crate::files::OutputSet;
 use crate::input::{self, InputError};
-use crate::output::{self, cell, emit, files_json, num, wrote};
+use crate::output::{self, add_air, air_line, cell, emit, files_json, num, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
 use crate::units::SpeedArg;
@@ -226,6 +226,14 @@ pub fn trim_cmd(
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
+    add_air(&mut v, m);
+    if !as_json {
+        output::out(&air_line(m));
+    }
+    let balance = crate::commands::model::balance_json(m);
+    if let Some(b) = &balance {
+        v["static_balance"] = b.clone();
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Trim at {speed} m/s, climb {climb_deg} deg, turn rate {turn_rate_deg_s} deg/s ({} iterations, largest scaled residual {:.2e})\n",
@@ -251,7 +259,7 @@ pub fn trim_cmd(
             s += &format!("  residual {n:28} {val:+.3e}\n");
         }
         s += &format!("  {}\n", stability_line(stability.as_ref()));
-        s
+        s + &crate::commands::model::balance_text(m)
     });
     Ok(())
 }
@@ -459,6 +467,10 @@ pub fn turn_report(
     };
     let mut v = turn_json(speed, &pts);
     v["files"] = files_json(&files);
+    add_air(&mut v, m);
+    if !as_json {
+        output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Steady turns at {speed_label}\n{:>10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",

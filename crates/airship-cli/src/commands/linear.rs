@@ -3,7 +3,7 @@
 use crate::error::Failure;
 use crate::files::OutputSet;
 use crate::input::InputError;
-use crate::output::{emit, files_json, matrix_json, wrote};
+use crate::output::{add_air, air_line, emit, files_json, matrix_json, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::units::SpeedArg;
 use airship_core::linear::{self, LinearModel, INPUTS, INPUT_UNITS, STATES, STATE_UNITS};
@@ -131,6 +131,10 @@ pub fn linearize_cmd(
         files = set.commit()?;
     }
     v["files"] = files_json(&files);
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Linear model about level trim at {} (states {}; inputs {})\n",
@@ -220,7 +224,7 @@ pub fn modes_cmd(
         }
         None => Vec::new(),
     };
-    let v = json!({
+    let mut v = json!({
         "vehicle": m.spec().name,
         "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
         "speeds": r.iter().map(|s| json!({
@@ -233,6 +237,10 @@ pub fn modes_cmd(
         "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.trim().map_or_else(|| e.message(), crate::commands::flight::trim_error)})).collect::<Vec<_>>(),
         "files": files_json(&files),
     });
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Modes of {} (eigenvalue, natural frequency, damping ratio, stability)\n",
@@ -651,7 +659,7 @@ pub fn bode_cmd(
         }
         None => Vec::new(),
     };
-    let v = json!({
+    let mut v = json!({
         "speed_m_s": speed,
         "input": input, "output": output,
         "units": unit,
@@ -660,6 +668,10 @@ pub fn bode_cmd(
         "trim_aids": crate::commands::flight::trim_json(&lm.trim)["trim_aids"].clone(),
         "files": files_json(&files),
     });
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let aids = crate::commands::flight::aid_summary(&lm.trim)
             .map(|a| format!("trim aids: {a}\n"))

@@ -1,7 +1,7 @@
 //! `vehicle`, `added-mass`, `forces`, `aero`: the model's static outputs.
 
 use crate::input::InputError;
-use crate::output::{emit, matrix_json, matrix_text};
+use crate::output::{add_air, air_line, emit, matrix_json, matrix_text};
 use airship_core::aero::Configuration;
 use airship_core::{Inputs, Model, State, VehicleSpec, Wrench};
 use serde_json::{json, Value};
@@ -115,6 +115,11 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
         "thrusters": thrusters,
         "drag_bodies": drag_bodies,
     });
+    let mut v = v;
+    if let Some(b) = balance_json(m) {
+        v["static_balance"] = b;
+        add_air(&mut v, m);
+    }
     emit(as_json, &v, || {
         let mut s = format!("{} — {}\n", spec.name, spec.description);
         s += &format!(
@@ -201,6 +206,49 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
             m.gravity_m_s2(),
             m.wind_ned_m_s().as_slice()
         );
+        s + &air_line(m) + &balance_text(m)
+    });
+    Ok(())
+}
+
+/// `airship atmosphere`: the standard atmosphere (with a temperature offset) at each altitude.
+pub fn atmosphere_cmd(altitudes_m: &[f64], offset_k: f64, as_json: bool) -> Result<(), InputError> {
+    use airship_core::atmosphere::{Atmosphere, MAX_ALTITUDE_M, MIN_ALTITUDE_M};
+    let atm = Atmosphere::Isa {
+        temperature_offset_k: offset_k,
+    };
+    let mut rows = Vec::with_capacity(altitudes_m.len());
+    for &h in altitudes_m {
+        let a = atm.at(h).ok_or_else(|| {
+            InputError(format!(
+                "--altitudes: {h} m is outside the standard atmosphere's range {MIN_ALTITUDE_M}..{MAX_ALTITUDE_M} m (geometric altitude)"
+            ))
+        })?;
+        rows.push((h, a));
+    }
+    let col = |f: fn(&airship_core::atmosphere::AirState) -> f64| {
+        rows.iter().map(|(_, a)| f(a)).collect::<Vec<_>>()
+    };
+    let v = json!({
+        "model": "ISO 2533 / US Standard Atmosphere 1976; geometric altitude",
+        "temperature_offset_k": offset_k,
+        "altitude_m": rows.iter().map(|(h, _)| *h).collect::<Vec<_>>(),
+        "temperature_k": col(|a| a.temperature_k),
+        "pressure_pa": col(|a| a.pressure_pa),
+        "density_kg_m3": col(|a| a.density_kg_m3),
+        "speed_of_sound_m_s": col(|a| a.speed_of_sound_m_s),
+    });
+    emit(as_json, &v, || {
+        let mut s = format!(
+            "Standard atmosphere (ISO 2533 / US 1976), temperature offset {offset_k:+} K\n{:>10} {:>10} {:>12} {:>12} {:>10}\n",
+            "h m", "T K", "p Pa", "rho kg/m^3", "a m/s"
+        );
+        for (h, a) in &rows {
+            s += &format!(
+                "{h:10.1} {:10.3} {:12.2} {:12.6} {:10.3}\n",
+                a.temperature_k, a.pressure_pa, a.density_kg_m3, a.speed_of_sound_m_s
+            );
+        }
         s
     });
     Ok(())
@@ -269,7 +317,7 @@ pub fn forces(
     if !(total.is_finite() && acc.iter().all(|v| v.is_finite())) {
         return Err(InputError("the forces at this condition are not finite (an input is far outside the model's range)".into()));
     }
-    let v = json!({
+    let mut v = json!({
         "speed_m_s": speed, "alpha_deg": alpha_deg, "beta_deg": beta_deg,
         "axes": "body (x forward, y starboard, z down), moments about the CV",
         "controls": {
@@ -282,6 +330,10 @@ pub fn forces(
         "total": wrench_json(&total),
         "accelerations": acc.as_slice(),
     });
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Steady condition: speed {speed} m/s, alpha {alpha_deg} deg, beta {beta_deg} deg (body axes, about the CV)\n{:24} {:>11} {:>11} {:>11} {:>12} {:>12} {:>12}\n",
@@ -349,4 +401,93 @@ pub fn aero(m: &Model, speed: f64, alphas_deg: &[f64], as_json: bool) -> Result<
         s
     });
     Ok(())
+}
+
+/// The static balance at the model's altitude, for a vehicle in the standard atmosphere:
+/// buoyancy, weight, heaviness (N and kg; negative is light, a static lift), and with `[gas]`
+/// the gas's state, ballonet fill and pressure height. `None` for a fixed density.
+pub fn balance_json(m: &Model) -> Option<Value> {
+    if m.atmosphere().is_fixed() {
+        return None;
+    }
+    let b = m.static_balance(m.altitude_m())?;
+    let g = m.gravity_m_s2();
+    let per_kg = |n: f64| if g > 0.0 { json!(n / g) } else { Value::Null };
+    let gas = m.gas().map(|gm| {
+        let st = b.gas.expect("a vehicle with [gas] has a gas state");
+        let atm = m.atmosphere();
+        json!({
+            "regime": st.regime,
+            "gas_mass_kg": st.gas_mass_kg,
+            "vented_kg": st.vented_kg,
+            "gas_volume_m3": st.gas_volume_m3,
+            "gas_temperature_k": st.gas_temperature_k,
+            "envelope_volume_m3": gm.gas.envelope_volume_m3,
+            "ballonet_volume_m3": gm.gas.ballonet_volume_m3,
+            "ballonet_air_m3": st.ballonet_air_m3,
+            "ballonet_air_kg": st.ballonet_air_kg,
+            "ballonet_fill": st.ballonet_fill,
+            "pressure_height_m": gm.gas.pressure_height_m(atm),
+            "ballonets_full_altitude_m": gm.gas.ballonets_full_altitude_m(atm),
+        })
+    });
+    Some(json!({
+        "altitude_m": b.altitude_m,
+        "temperature_k": b.air.temperature_k,
+        "pressure_pa": b.air.pressure_pa,
+        "air_density_kg_m3": b.air.density_kg_m3,
+        "buoyancy_n": b.buoyancy_n,
+        "mass_kg": b.mass_kg,
+        "weight_n": b.weight_n,
+        "heaviness_n": b.heaviness_n,
+        "heaviness_kg": per_kg(b.heaviness_n),
+        "static_lift_n": -b.heaviness_n,
+        "gas": gas,
+    }))
+}
+
+/// [`balance_json`] as text lines (empty for a fixed density), with a warning on stderr when
+/// the gas vents or the ballonets are full.
+pub fn balance_text(m: &Model) -> String {
+    let Some(v) = balance_json(m) else {
+        return String::new();
+    };
+    let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    let mut s = format!(
+        "static   at {} m: buoyancy {:.1} N, weight {:.1} N, heaviness {:+.1} N ({:+.2} kg; negative is light)\n",
+        f("altitude_m"),
+        f("buoyancy_n"),
+        f("weight_n"),
+        f("heaviness_n"),
+        f("heaviness_kg")
+    );
+    if let Some(g) = v["gas"].as_object() {
+        let num = |k: &str| g[k].as_f64();
+        let opt = |x: Option<f64>| x.map_or("-".to_string(), |h| format!("{h:.1} m"));
+        s += &format!(
+            "gas      {:.2} kg in {:.1} m^3 at {:.2} K; ballonets {:.1} % full ({:.1} of {:.1} m^3, {:.2} kg of air); pressure height {}, ballonets full below {}\n",
+            num("gas_mass_kg").unwrap_or(f64::NAN),
+            num("gas_volume_m3").unwrap_or(f64::NAN),
+            num("gas_temperature_k").unwrap_or(f64::NAN),
+            100.0 * num("ballonet_fill").unwrap_or(f64::NAN),
+            num("ballonet_air_m3").unwrap_or(f64::NAN),
+            num("ballonet_volume_m3").unwrap_or(f64::NAN),
+            num("ballonet_air_kg").unwrap_or(f64::NAN),
+            opt(num("pressure_height_m")),
+            opt(num("ballonets_full_altitude_m")),
+        );
+        match g["regime"].as_str() {
+            Some("venting") => crate::warn!(
+                "warning: at {} m the gas is above its pressure height: {:.2} kg vented (the envelope full of gas)",
+                f("altitude_m"),
+                num("vented_kg").unwrap_or(f64::NAN)
+            ),
+            Some("ballonets_full") => crate::warn!(
+                "warning: at {} m the ballonets are full and the gas does not fill the rest of the envelope: it goes slack (the model keeps the hull's shape and volume)",
+                f("altitude_m")
+            ),
+            _ => {}
+        }
+    }
+    s
 }

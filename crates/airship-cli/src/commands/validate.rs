@@ -259,7 +259,7 @@ fn neutral(spec: &VehicleSpec) -> Result<Model, String> {
         .hull()
         .volume_m3;
     let mut s = spec.clone();
-    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3 * v;
+    s.mass.as_mut().unwrap().total_kg = s.environment.air_density_kg_m3.unwrap() * v;
     Model::new(&s).map_err(|e| e.to_string())
 }
 
@@ -390,7 +390,7 @@ fn thin_plate_checks(ell: &VehicleSpec, template: Option<&FinSpec>, out: &mut Ve
             f
         };
         s.fins = vec![fin("starboard", 90.0), fin("port", 270.0)];
-        let expected = s.environment.air_density_kg_m3 * ca * PI / 4.0 * a * a * b;
+        let expected = s.environment.air_density_kg_m3.unwrap() * ca * PI / 4.0 * a * a * b;
         match Model::new(&s) {
             Ok(m) => out.push(c.values(&[expected], &[m.added_mass_fins()[(2, 2)]], 0.0, 0.03)),
             Err(e) => out.push(c.error(&sig(expected), e)),
@@ -529,7 +529,7 @@ fn vacuum_check(sky: &VehicleSpec, out: &mut Vec<Check>) {
     )
     .tol("1e-8 relative each", "RK4 truncation at 5 ms over 60 s (measured ~1e-9); a modelling error would be of order 1");
     let mut s = sky.clone();
-    s.environment.air_density_kg_m3 = 0.0;
+    s.environment.air_density_kg_m3 = Some(0.0);
     s.environment.gravity_m_s2 = 0.0;
     s.mass.as_mut().unwrap().cg_m = [0.4, -0.2, 3.0];
     s.mass.as_mut().unwrap().inertia_kg_m2.ixz = -20000.0;
