@@ -132,7 +132,12 @@ pub fn at_altitude(m: Model, altitude_m: Option<f64>) -> Result<Model, InputErro
     } else {
         m.at_altitude(h)
     };
-    built.map_err(|e| InputError(format!("--altitude {h}: field `{}`: {}", e.field, e.message)))
+    built.map_err(|e| {
+        InputError(format!(
+            "--altitude {h}: field `{}`: {}",
+            e.field, e.message
+        ))
+    })
 }
 
 /// Split "fins[1].control.chord_ratio" into [("fins", Some(1)), ("control", None), ...].

@@ -76,6 +76,12 @@ pub struct TrimSpec {
     /// Explicit trim aids (external force/moment axes the trim may use), reported with the trim.
     #[serde(default)]
     pub aids: Vec<String>,
+    /// Altitude of the trim (m, = -down); or give `position_ned_m`.
+    #[serde(default)]
+    pub altitude_m: Option<f64>,
+    /// Position of the trim, NED (m); default the origin (or `altitude_m`).
+    #[serde(default)]
+    pub position_ned_m: Option<[f64; 3]>,
 }
 
 /// A given initial state, and constant commands that the inputs and schedule add to.
@@ -107,8 +113,13 @@ pub struct InitialSpec {
 /// How a time scenario starts.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Start {
-    /// From a level (or climbing) trim at this airspeed, with the scenario's trim aids.
-    Trim { speed_m_s: f64, climb_rad: f64 },
+    /// From a level (or climbing) trim at this airspeed, with the scenario's trim aids, at a
+    /// position (NED, m).
+    Trim {
+        speed_m_s: f64,
+        climb_rad: f64,
+        position_ned_m: [f64; 3],
+    },
     /// From a given state with constant commands.
     Initial {
         state: airship_core::State,
@@ -418,10 +429,53 @@ pub fn load(arg: Option<&str>, duration_override: Option<f64>) -> Result<Scenari
                 }
                 aids.push(TrimVar::Aid(axis));
             }
+            let position_ned_m = match (t.altitude_m, t.position_ned_m) {
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        &src,
+                        "trim.altitude_m",
+                        "give either altitude_m or position_ned_m (whose third element is the down coordinate, -altitude), not both",
+                    ))
+                }
+                (Some(h), None) => [0.0, 0.0, -h],
+                (None, Some(p)) => p,
+                (None, None) => [0.0; 3],
+            };
+            for (k, x) in position_ned_m.iter().enumerate() {
+                let f = if t.altitude_m.is_some() {
+                    "trim.altitude_m".to_string()
+                } else {
+                    format!("trim.position_ned_m[{k}]")
+                };
+                finite(&src, &f, *x)?;
+                // The standard atmosphere's range for the altitude; as [initial] for the rest.
+                let (lo, hi) = if k == 2 {
+                    (
+                        -airship_core::atmosphere::MAX_ALTITUDE_M,
+                        -airship_core::atmosphere::MIN_ALTITUDE_M,
+                    )
+                } else {
+                    (-1e7, 1e7)
+                };
+                if !(lo..=hi).contains(x) {
+                    let msg = if k == 2 {
+                        format!(
+                            "the altitude {} m is outside the standard atmosphere's range {}..{} m",
+                            -x,
+                            airship_core::atmosphere::MIN_ALTITUDE_M,
+                            airship_core::atmosphere::MAX_ALTITUDE_M
+                        )
+                    } else {
+                        format!("must lie within +-1e7 m, got {x}")
+                    };
+                    return Err(err(&src, &f, msg));
+                }
+            }
             (
                 Start::Trim {
                     speed_m_s: speed,
                     climb_rad: t.climb_deg.to_radians(),
+                    position_ned_m,
                 },
                 speed,
             )

@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 /// Universal gas constant R* (J/(mol K)), the value ISO 2533 uses, so that air's specific gas
 /// constant is the atmosphere module's R_AIR = R* / M_air.
 pub const R_UNIVERSAL_J_MOL_K: f64 = 8.314_32;
-/// Molar mass of air (kg/mol), ISO 2533's M0.
-pub const M_AIR_KG_MOL: f64 = 0.028_964_4;
+/// Molar mass of air (kg/mol), ISO 2533: 28.964420 kg/kmol (with R* this is R_AIR = 287.05287).
+pub const M_AIR_KG_MOL: f64 = 0.028_964_42;
 /// Molar mass of helium (kg/mol): standard atomic weight 4.002602 (IUPAC).
 pub const M_HELIUM_KG_MOL: f64 = 0.004_002_602;
 /// Molar mass of hydrogen H2 (kg/mol): 2 x 1.00794 (IUPAC 2007 standard atomic weight).
@@ -232,7 +232,7 @@ mod tests {
         // = 4124.41 J/(kg K) (hand calculation; tables list 2077.1 and 4124.2 with R* = 8.314462).
         assert!((Gas::mixture_r(M_HELIUM_KG_MOL, 1.0) - 2077.23).abs() < 0.01);
         assert!((Gas::mixture_r(M_HYDROGEN_KG_MOL, 1.0) - 4124.41).abs() < 0.01);
-        // Purity 0 is air.
-        assert!((Gas::mixture_r(M_HELIUM_KG_MOL, 0.0) - R_AIR_J_KG_K).abs() < 1e-9);
+        // Purity 0 is air: R*/M0 = 287.052874, of which R_AIR_J_KG_K keeps 8 figures.
+        assert!((Gas::mixture_r(M_HELIUM_KG_MOL, 0.0) - R_AIR_J_KG_K).abs() < 1e-5);
     }
 }

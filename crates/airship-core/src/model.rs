@@ -3,9 +3,9 @@
 
 use crate::atmosphere::{AirState, Atmosphere, MAX_ALTITUDE_M, MIN_ALTITUDE_M};
 use crate::environment::{StandardAir, SteadyAir};
-use crate::gas::{Gas, GasState};
 use crate::factors::{self, EtaDCurve, LambFactors};
 use crate::fin::FinGeometry;
+use crate::gas::{Gas, GasState};
 use crate::hull::Hull;
 use crate::mass::{self as massprops, ComponentMass};
 use crate::terms::added_mass::{self, Blocks};
@@ -131,9 +131,7 @@ impl GasModel {
         g: f64,
         down: &Vector3<f64>,
     ) -> crate::terms::Wrench {
-        let now = self
-            .gas
-            .state(temperature_k, pressure_pa, density_kg_m3);
+        let now = self.gas.state(temperature_k, pressure_pa, density_kg_m3);
         let air = (now.ballonet_air_kg - self.built.ballonet_air_kg) * g * down;
         let gas = (now.gas_mass_kg - self.built.gas_mass_kg) * g * down;
         crate::terms::Wrench {

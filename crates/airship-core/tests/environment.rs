@@ -150,6 +150,7 @@ impl Environment for AcceleratingAir {
             wind_ned_m_s: self.a_ned * t,
             wind_rate_ned_m_s2: self.a_ned,
             wind_acceleration_ned_m_s2: self.a_ned,
+            ..AirSample::still(self.rho)
         }
     }
     fn is_uniform(&self) -> bool {

@@ -136,7 +136,7 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
     if let Some(w) = sc.spec.wind_ned_m_s {
         spec.environment.wind_ned_m_s = w;
     }
-    let m = Model::new(&spec).map_err(|e| e.to_string())?;
+    let m = crate::commands::flight::start_model(&spec, sc).map_err(|e| e.to_string())?;
     let (start, base) =
         crate::commands::flight::initial_condition(&m, sc).map_err(|e| e.to_string())?;
     r.trim_thrust_n = base.thrust_n;
@@ -157,11 +157,29 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
     };
     // A scenario with holds beyond the proportional speed hold flies its autopilot (built on
     // this run's plan); any other flies the plan itself, as before.
-    match sc.holds.autopilot(&plan, &start) {
-        Some(mut ap) => {
+    let air = crate::commands::flight::flight_air(&m);
+    match (sc.holds.autopilot(&plan, &start), air) {
+        (Some(mut ap), None) => {
             sim::simulate_with(&m, &start, &mut ap, sc.integrator, sc.duration_s, observe)
         }
-        None => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
+        (None, None) => sim::simulate(&m, &start, &plan, sc.integrator, sc.duration_s, observe),
+        // The vehicle's standard atmosphere, by altitude.
+        (mut ap, Some(mut env)) => {
+            let mut own = plan.clone();
+            let ctl: &mut dyn sim::Controller = match ap.as_mut() {
+                Some(ap) => ap,
+                None => &mut own,
+            };
+            sim::simulate_in(
+                &m,
+                &mut env,
+                &start,
+                ctl,
+                sc.integrator,
+                sc.duration_s,
+                observe,
+            )
+        }
     }
     .map_err(|e| e.to_string())?;
     let (phi, theta, psi) = last.euler();

@@ -550,13 +550,51 @@ pub fn turn_cmd(
     turn_report(m, &speed.label(), speed.m_s, rudders_deg, out, as_json)
 }
 
-/// The scenario's vehicle as a model, with the scenario's wind override applied.
+/// The scenario's vehicle as a model, with the scenario's wind override applied, built at the
+/// scenario's starting altitude ([`start_model`]).
 pub fn load_model(sc: &Scenario) -> Result<Model, InputError> {
     let mut spec: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
     if let Some(w) = sc.spec.wind_ned_m_s {
         spec.environment.wind_ned_m_s = w;
     }
-    Model::new(&spec).map_err(|e| input::spec_error(&sc.vehicle_source, &e))
+    start_model(&spec, sc).map_err(|e| start_error(sc, &e))
+}
+
+/// A model error naming the vehicle file's field, or the scenario's starting altitude.
+pub fn start_error(sc: &Scenario, e: &airship_core::SpecError) -> InputError {
+    if e.field == "altitude_m" {
+        let field = match sc.start {
+            scenario::Start::Trim { .. } => "trim.position_ned_m[2]",
+            scenario::Start::Initial { .. } => "initial.position_ned_m[2]",
+        };
+        InputError(format!(
+            "scenario {}: field `{field}`: {}",
+            sc.spec.name, e.message
+        ))
+    } else {
+        input::spec_error(&sc.vehicle_source, e)
+    }
+}
+
+/// A scenario's vehicle built at its starting altitude (the `[trim]` position or the
+/// `[initial]` one): in the standard atmosphere the trim and the start then see the air there, and
+/// the flight starts at the model's own density. A fixed density builds as `Model::new` does.
+pub fn start_model(spec: &VehicleSpec, sc: &Scenario) -> Result<Model, airship_core::SpecError> {
+    let down = match &sc.start {
+        scenario::Start::Trim { position_ned_m, .. } => position_ned_m[2],
+        scenario::Start::Initial { state, .. } => state.position_ned_m.z,
+    };
+    if spec.environment.atmosphere.is_none() || down == 0.0 {
+        Model::new(spec)
+    } else {
+        Model::new_at_altitude(spec, -down)
+    }
+}
+
+/// The environment a scenario's vehicle flies in: the standard atmosphere by altitude, or
+/// `None` for a fixed density (the model's own steady air, as before).
+pub fn flight_air(m: &Model) -> Option<airship_core::StandardAir> {
+    (!m.atmosphere().is_fixed()).then(|| m.standard_air())
 }
 
 /// CSV header of a time history: states, inputs, air data, then every term's force and moment.
@@ -630,7 +668,12 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> R
         }
         line.push_str(buf.format(*x));
     }
-    for (_, wr) in m.terms(s, u).named() {
+    // In the standard atmosphere the terms are those of the air at the ship's altitude.
+    let terms = match flight_air(m) {
+        None => m.terms(s, u),
+        Some(env) => m.terms_in(&env, t, s, u),
+    };
+    for (_, wr) in terms.named() {
         for x in wr.force.iter().chain(wr.moment.iter()) {
             line.push(',');
             line.push_str(buf.format(*x));
@@ -789,10 +832,15 @@ pub fn initial_condition(m: &Model, sc: &Scenario) -> Result<(State, Inputs), In
         scenario::Start::Trim {
             speed_m_s,
             climb_rad,
+            position_ned_m,
         } => {
             let tr = trim_level(m, *speed_m_s, *climb_rad, &sc.aids)?;
             report_trim(m, &format!("scenario {}", sc.spec.name), &tr);
-            Ok((tr.state, tr.inputs))
+            let state = State {
+                position_ned_m: nalgebra::Vector3::from(*position_ned_m),
+                ..tr.state
+            };
+            Ok((state, tr.inputs))
         }
         scenario::Start::Initial { state, inputs } => Ok((*state, *inputs)),
     }
@@ -959,12 +1007,21 @@ pub fn simulate_cmd(
                 true
             };
             let (dur, dt) = (sc.duration_s, sc.output_interval_s);
-            match autopilot.as_mut() {
-                Some(ap) => {
+            match (autopilot.as_mut(), flight_air(&m)) {
+                (Some(ap), None) => {
                     sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
                 }
-                None => {
+                (None, None) => {
                     sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
+                }
+                (ap, Some(mut env)) => {
+                    let mut plan = sc.plan.clone();
+                    let ctl: &mut dyn sim::Controller = match ap {
+                        Some(ap) => ap,
+                        None => &mut plan,
+                    };
+                    let i = sc.integrator;
+                    sim::simulate_sampled_in(&m, &mut env, &start, ctl, i, dur, dt, observe)
                 }
             }
             .map_err(|e| fail(e.to_string()))
@@ -972,6 +1029,16 @@ pub fn simulate_cmd(
         }
     };
     let wall = t0.elapsed().as_secs_f64();
+    if let Some(gm) = m.gas() {
+        // The gas has no state of its own in a flight (docs/model.md): say where that matters.
+        let (h, atm) = (-last.position_ned_m.z, m.atmosphere());
+        if let Some(ph) = gm.gas.pressure_height_m(atm).filter(|ph| h > *ph) {
+            crate::warn!("warning: the run ended at {h:.1} m, above the pressure height {ph:.1} m: the gas there is taken as vented (a descent after venting would regain it; docs/model.md)");
+        }
+        if let Some(full) = gm.gas.ballonets_full_altitude_m(atm).filter(|f| h < *f) {
+            crate::warn!("warning: the run ended at {h:.1} m, below {full:.1} m where the ballonets are full: the envelope would go slack there (the model keeps the hull's shape)");
+        }
+    }
     let from = match sc.trim_speed() {
         Some(v) => format!("trim at {v} m/s"),
         None => format!(
@@ -1032,11 +1099,29 @@ pub fn record_csv<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
-        sim::simulate_sampled(
-            m, initial, plan, integrator, duration_s, interval_s, observe,
-        )
-    })
+    record_csv_by(
+        m,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| match flight_air(m) {
+            None => sim::simulate_sampled(
+                m, initial, plan, integrator, duration_s, interval_s, observe,
+            ),
+            Some(mut env) => sim::simulate_sampled_in(
+                m,
+                &mut env,
+                initial,
+                &mut plan.clone(),
+                integrator,
+                duration_s,
+                interval_s,
+                observe,
+            ),
+        },
+    )
 }
 
 /// As [`record_csv`], with any [`sim::Controller`] (a scenario's holds) instead of a plan.
@@ -1051,9 +1136,22 @@ pub fn record_csv_with<W: Write>(
     w: &mut W,
     progress: bool,
 ) -> Result<Recording, String> {
-    record_csv_by(m, initial, duration_s, interval_s, w, progress, |observe| {
-        sim::simulate_sampled_with(m, initial, ctl, integrator, duration_s, interval_s, observe)
-    })
+    record_csv_by(
+        m,
+        initial,
+        duration_s,
+        interval_s,
+        w,
+        progress,
+        |observe| match flight_air(m) {
+            None => sim::simulate_sampled_with(
+                m, initial, ctl, integrator, duration_s, interval_s, observe,
+            ),
+            Some(mut env) => sim::simulate_sampled_in(
+                m, &mut env, initial, ctl, integrator, duration_s, interval_s, observe,
+            ),
+        },
+    )
 }
 
 type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;

@@ -118,6 +118,7 @@ pub fn vehicle(spec: &VehicleSpec, m: &Model, as_json: bool) -> Result<(), Input
     let mut v = v;
     if let Some(b) = balance_json(m) {
         v["static_balance"] = b;
+        v["environment"]["atmosphere"] = json!(crate::output::atmosphere_name(m.atmosphere()));
         add_air(&mut v, m);
     }
     emit(as_json, &v, || {
