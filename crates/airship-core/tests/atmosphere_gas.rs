@@ -191,7 +191,7 @@ fn troposphere(z: f64) -> (f64, f64) {
 }
 
 /// The gas that fills 90 % of the envelope at ISA sea level (pure helium, no superheat):
-/// m_g = 0.9 V p0 / (R_He T0) = 0.9 x 261.799 x 101325 / (2077.23 x 288.15) = 39.88 kg.
+/// m_g = 0.9 V p0 / (R_He T0) = 0.9 x 261.799 x 101325 / (2077.23 x 288.15) = 39.886 kg.
 fn gas_at_90_percent() -> f64 {
     0.9 * hull_volume() * 101_325.0 / (r_he() * 288.15)
 }
@@ -234,14 +234,14 @@ fn lift_below_the_pressure_height_is_constant_and_matches_the_gas_law() {
     // Below the pressure height (ballonets partly full) the net lift is, with V_env = V_hull:
     // rho V g - (m_s + m_g + rho (V - V_g)) g = rho V_g g - (m_s + m_g) g, and rho V_g =
     // (p / (R_air T)) m_g R_He T_g / p = m_g (R_He/R_air) T_g/T. Without superheat
-    // L = m_g g (R_He/R_air - 1) - m_s g: the same at every altitude. With m_g = 39.88 kg and
-    // m_s = 320.7 kg (the file's structure): 39.88 x 9.80665 x (2077.23/287.053 - 1) =
-    // 2438.7 N lift against 3145.0 N weight of the structure, so heaviness 706.3 N.
+    // L = m_g g (R_He/R_air - 1) - m_s g: the same at every altitude. With m_g = 39.886 kg and
+    // m_s = 320.7 kg (the file's structure): 39.886 x 9.80665 x (2077.23/287.053 - 1) =
+    // 2439.4 N lift against 3145.0 N weight of the structure, so heaviness 705.6 N.
     let mg = gas_at_90_percent();
     let m = Model::new(&ellipsoid(&gas_block(mg, 0.0))).unwrap();
     let g = 9.80665;
     let heaviness = 320.7 * g - mg * g * (r_he() / R_AIR_J_KG_K - 1.0);
-    assert!((heaviness - 706.3).abs() < 0.1, "hand value {heaviness}");
+    assert!((heaviness - 705.6).abs() < 0.1, "hand value {heaviness}");
     for z in [-500.0, 0.0, 500.0, 1000.0] {
         let b = m.static_balance(z).unwrap();
         // Rounding only (sums of a few thousand newtons): 1e-9 relative.
@@ -262,12 +262,12 @@ fn lift_below_the_pressure_height_is_constant_and_matches_the_gas_law() {
     let st = m.static_balance(0.0).unwrap().gas.unwrap();
     assert!((st.ballonet_air_m3 - 26.18).abs() < 0.01);
     // With superheat s the lift is m_g g (R_He (T + s)/(R_air T) - 1) - m_s g, now depending on
-    // T: at 500 m (T = 284.900 K, Table I) and s = 10 K, 39.88 x 9.80665 x (2077.23 x 294.900 /
-    // (287.053 x 284.900) - 1) = 2526.8 N of lift.
+    // T: at 500 m (T = 284.900 K, Table I) and s = 10 K, 39.886 x 9.80665 x (2077.23 x 294.900 /
+    // (287.053 x 284.900) - 1) = 2538.7 N of lift.
     let hot = Model::new(&ellipsoid(&gas_block(mg, 10.0))).unwrap();
     let (t, _) = troposphere(500.0);
     let lift = mg * g * (r_he() * (t + 10.0) / (R_AIR_J_KG_K * t) - 1.0);
-    assert!((lift - 2526.8).abs() < 0.1, "hand value {lift}");
+    assert!((lift - 2538.7).abs() < 0.1, "hand value {lift}");
     let b = hot.static_balance(500.0).unwrap();
     assert!((-b.heaviness_n - (lift - 320.7 * g)).abs() < 1e-9 * b.weight_n);
 }
