@@ -57,10 +57,13 @@ pub fn atmosphere_name(a: &airship_core::atmosphere::Atmosphere) -> String {
     match *a {
         airship_core::atmosphere::Atmosphere::Isa {
             temperature_offset_k: dt,
-        } if dt == 0.0 => "ISA".into(),
-        airship_core::atmosphere::Atmosphere::Isa {
-            temperature_offset_k: dt,
-        } => format!("ISA {dt:+} K"),
+        } => {
+            if dt == 0.0 {
+                "ISA".into()
+            } else {
+                format!("ISA {dt:+} K")
+            }
+        }
         airship_core::atmosphere::Atmosphere::Fixed { .. } => "fixed density".into(),
     }
 }

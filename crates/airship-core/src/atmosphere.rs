@@ -115,7 +115,7 @@ impl Atmosphere {
                 (t + temperature_offset_k, p)
             }
         };
-        if !(t > 0.0) {
+        if t.is_nan() || t <= 0.0 {
             return None;
         }
         Some(AirState {
