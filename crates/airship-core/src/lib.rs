@@ -37,6 +37,7 @@ pub mod error;
 pub mod factors;
 pub(crate) mod fastmath;
 pub mod fin;
+pub mod gas;
 pub mod hull;
 pub mod limits;
 pub mod linear;
@@ -51,7 +52,7 @@ pub mod trim;
 pub mod turbulence;
 pub mod vehicle;
 
-pub use environment::{AirSample, Environment, SteadyAir};
+pub use environment::{AirSample, Environment, StandardAir, SteadyAir};
 pub use eom::{ControlCache, FinLoad, Inputs, State, StateDot, Term, TermSink, Terms};
 pub use error::Error;
 pub use linear::{linearize, LinearError, LinearModel};

@@ -992,9 +992,18 @@ impl Environment for TurbulentAir {
     #[inline]
     fn air(&self, p: &Vector3<f64>, t: f64) -> AirSample {
         let h = -p.z;
-        let rho = match self.atmosphere {
-            Atmosphere::Fixed { density_kg_m3 } => density_kg_m3,
-            a => a.density_kg_m3(h),
+        // The standard atmosphere gives its pressure and temperature too (a `[gas]` vehicle's
+        // gas follows them); a fixed density keeps `AirSample::still`'s.
+        let base = match self.atmosphere {
+            Atmosphere::Fixed { density_kg_m3 } => AirSample::still(density_kg_m3),
+            a => {
+                let st = a.at_clamped(h);
+                AirSample {
+                    pressure_pa: st.pressure_pa,
+                    temperature_k: st.temperature_k,
+                    ..AirSample::still(st.density_kg_m3)
+                }
+            }
         };
         let (mut wind, shear) = match &self.profile {
             None => (self.wind_ned, Vector3::zeros()),
@@ -1025,7 +1034,7 @@ impl Environment for TurbulentAir {
             wind_ned_m_s: wind,
             wind_rate_ned_m_s2: -slope * c,
             wind_acceleration_ned_m_s2: -shear * wind.z,
-            ..AirSample::still(rho)
+            ..base
         }
     }
 

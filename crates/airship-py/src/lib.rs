@@ -975,29 +975,12 @@ fn simulate<'py>(
                 ),
             ));
         }
-        let m = scenario_model(py, &sc)?;
-        let header = flight::csv_header(&m);
-        let run = py.detach(|| -> Result<Vec<f64>, String> {
-            let (start, base) = flight::initial_condition(&m, &sc).map_err(|e| e.0)?;
-            sc.plan.base = base;
-            let mut vals = Vec::new();
-            let observe = |t: f64, s: &State, u: &Inputs| {
-                flight::row_values(&m, t, s, u, &mut vals);
-                true
-            };
-            let (dur, dt) = (sc.duration_s, sc.output_interval_s);
-            match sc.autopilot(&start).as_mut() {
-                Some(ap) => {
-                    sim::simulate_sampled_with(&m, &start, ap, sc.integrator, dur, dt, observe)
-                }
-                None => {
-                    sim::simulate_sampled(&m, &start, &sc.plan, sc.integrator, dur, dt, observe)
-                }
-            }
-            .map_err(|e| format!("scenario {}: {e}", sc.spec.name))?;
-            Ok(vals)
-        });
-        let rows = run.map_err(|e| error(py, "SimulationError", &e))?;
+        let (m, wind) = flight::load_flight_model(&sc).map_err(|e| {
+            located_error(py, "VehicleError", &e.0, &[sc.vehicle_source.name.as_str()])
+        })?;
+        // The CLI's own flight (its air, holds or plan), so the columns are the CSV's.
+        let run = py.detach(|| flight::scenario_rows(&m, &mut sc, wind));
+        let (header, rows) = run.map_err(|e| error(py, "SimulationError", &e))?;
         columns(py, &header, &rows)
     })
 }

@@ -139,11 +139,10 @@ fn fly(sc: &Scenario, job: &Job, r: &mut RunSummary) -> Result<(), String> {
         .try_into()
         .map_err(|e: toml::de::Error| e.to_string())?;
     let wind = sc.apply_wind(&mut spec);
-    let m = Model::new(&spec).map_err(|e| e.to_string())?;
+    let m = crate::commands::flight::start_model(&spec, sc).map_err(|e| e.to_string())?;
     let (start, base) =
         crate::commands::flight::initial_condition(&m, sc).map_err(|e| e.to_string())?;
-    let mut env = sc
-        .environment(&m, wind, &start, job.seed)
+    let mut env = crate::commands::flight::scenario_air(sc, &m, wind, &start, job.seed)
         .map_err(|e| e.to_string())?;
     r.trim_thrust_n = base.thrust_n;
     r.trim_elevator_deg = base.elevator_rad.to_degrees();

@@ -3,7 +3,7 @@
 use crate::error::Failure;
 use crate::files::OutputSet;
 use crate::input::{self, InputError};
-use crate::output::{self, cell, emit, files_json, num, wrote};
+use crate::output::{self, add_air, air_line, cell, emit, files_json, num, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::scenario::{self, Scenario};
 use crate::units::SpeedArg;
@@ -227,6 +227,10 @@ pub fn trim_value(
     v["speed_m_s"] = json!(speed);
     v["climb_deg"] = json!(climb_deg);
     v["requested_turn_rate_deg_s"] = json!(turn_rate_deg_s);
+    add_air(&mut v, m);
+    if let Some(b) = crate::commands::model::balance_json(m) {
+        v["static_balance"] = b;
+    }
     Ok((r, stability, v))
 }
 
@@ -240,6 +244,9 @@ pub fn trim_cmd(
 ) -> Result<(), InputError> {
     let (r, stability, v) = trim_value(m, speed, climb_deg, turn_rate_deg_s, aids)?;
     report_trim(m, &format!("trim at {speed} m/s"), &r);
+    if !as_json {
+        output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Trim at {speed} m/s, climb {climb_deg} deg, turn rate {turn_rate_deg_s} deg/s ({} iterations, largest scaled residual {:.2e})\n",
@@ -265,7 +272,7 @@ pub fn trim_cmd(
             s += &format!("  residual {n:28} {val:+.3e}\n");
         }
         s += &format!("  {}\n", stability_line(stability.as_ref()));
-        s
+        s + &crate::commands::model::balance_text(m)
     });
     Ok(())
 }
@@ -485,6 +492,10 @@ pub fn turn_report(
     };
     let mut v = turn_json(speed, &pts);
     v["files"] = files_json(&files);
+    add_air(&mut v, m);
+    if !as_json {
+        output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Steady turns at {speed_label}\n{:>10} {:>10} {:>14} {:>14} {:>10} {:>10} {:>10}\n",
@@ -574,8 +585,98 @@ pub fn load_model(sc: &Scenario) -> Result<Model, InputError> {
 pub fn load_flight_model(sc: &Scenario) -> Result<(Model, [f64; 3]), InputError> {
     let mut spec: VehicleSpec = input::parse_toml(&sc.vehicle_source)?;
     let wind = sc.apply_wind(&mut spec);
-    let m = Model::new(&spec).map_err(|e| input::spec_error(&sc.vehicle_source, &e))?;
+    let m = start_model(&spec, sc).map_err(|e| start_error(sc, &e))?;
     Ok((m, wind))
+}
+/// A model error naming the vehicle file's field, or the scenario's starting altitude.
+pub fn start_error(sc: &Scenario, e: &airship_core::SpecError) -> InputError {
+    if e.field == "altitude_m" {
+        let field = match sc.start {
+            scenario::Start::Trim { .. } => "trim.position_ned_m[2]",
+            scenario::Start::Initial { .. } => "initial.position_ned_m[2]",
+        };
+        InputError(format!(
+            "scenario {}: field `{field}`: {}",
+            sc.spec.name, e.message
+        ))
+    } else {
+        input::spec_error(&sc.vehicle_source, e)
+    }
+}
+
+/// A scenario's vehicle built at its starting altitude (the `[trim]` position or the
+/// `[initial]` one): in the standard atmosphere the trim and the start then see the air there, and
+/// the flight starts at the model's own density. A fixed density builds as `Model::new` does.
+pub fn start_model(spec: &VehicleSpec, sc: &Scenario) -> Result<Model, airship_core::SpecError> {
+    let down = match &sc.start {
+        scenario::Start::Trim { position_ned_m, .. } => position_ned_m[2],
+        scenario::Start::Initial { state, .. } => state.position_ned_m.z,
+    };
+    if spec.environment.atmosphere.is_none() || down == 0.0 {
+        Model::new(spec)
+    } else {
+        Model::new_at_altitude(spec, -down)
+    }
+}
+
+/// The environment a scenario's vehicle flies in: the standard atmosphere by altitude, or
+/// `None` for a fixed density (the model's own steady air, as before).
+pub fn flight_air(m: &Model) -> Option<airship_core::StandardAir> {
+    (!m.atmosphere().is_fixed()).then(|| m.standard_air())
+}
+
+/// The air a scenario flies in: its turbulence, gusts or wind profile (over the vehicle's own
+/// atmosphere), or the vehicle's standard atmosphere by altitude; `None` is the model's own steady
+/// air, exactly as before either existed.
+#[derive(Debug, Clone)]
+pub enum FlightAir {
+    /// The vehicle's standard atmosphere, with its steady wind.
+    Standard(airship_core::StandardAir),
+    /// The scenario's wind field (its rows carry the wind columns).
+    Field(TurbulentAir),
+}
+
+impl airship_core::Environment for FlightAir {
+    #[inline]
+    fn air(&self, p: &nalgebra::Vector3<f64>, t: f64) -> airship_core::AirSample {
+        match self {
+            FlightAir::Standard(a) => a.air(p, t),
+            FlightAir::Field(a) => a.air(p, t),
+        }
+    }
+    fn is_uniform(&self) -> bool {
+        match self {
+            FlightAir::Standard(a) => a.is_uniform(),
+            FlightAir::Field(a) => a.is_uniform(),
+        }
+    }
+    fn step_done(&mut self, t: f64, p: &nalgebra::Vector3<f64>) {
+        match self {
+            FlightAir::Standard(a) => a.step_done(t, p),
+            FlightAir::Field(a) => a.step_done(t, p),
+        }
+    }
+    fn has_state(&self) -> bool {
+        match self {
+            FlightAir::Standard(a) => a.has_state(),
+            FlightAir::Field(a) => a.has_state(),
+        }
+    }
+}
+
+/// A scenario's air for a flight of `m` from `start` ([`FlightAir`]); `wind_ned_m_s` is the
+/// reference wind [`Scenario::apply_wind`] returned and `seed` replaces the turbulence's.
+pub fn scenario_air(
+    sc: &Scenario,
+    m: &Model,
+    wind_ned_m_s: [f64; 3],
+    start: &State,
+    seed: Option<u64>,
+) -> Result<Option<FlightAir>, InputError> {
+    Ok(match sc.environment(m, wind_ned_m_s, start, seed)? {
+        Some(field) => Some(FlightAir::Field(field)),
+        None => flight_air(m).map(FlightAir::Standard),
+    })
 }
 
 /// CSV header of a time history: states, inputs, air data, then every term's force and moment.
@@ -622,7 +723,7 @@ pub fn csv_row(m: &Model, t: f64, s: &State, u: &Inputs, line: &mut String) -> R
 /// the CV (and wherever the model samples it), and [`WIND_COLUMNS`] at the end.
 pub fn csv_row_in(
     m: &Model,
-    env: Option<&TurbulentAir>,
+    env: Option<&FlightAir>,
     t: f64,
     s: &State,
     u: &Inputs,
@@ -661,7 +762,7 @@ pub fn row_values(m: &Model, t: f64, s: &State, u: &Inputs, vals: &mut Vec<f64>)
 /// `saturated` flags); also returns the index of the `saturated` column.
 pub fn row_values_in(
     m: &Model,
-    env: Option<&TurbulentAir>,
+    env: Option<&FlightAir>,
     t: f64,
     s: &State,
     u: &Inputs,
@@ -682,7 +783,9 @@ pub fn row_values_in(
             } else {
                 0.0
             };
-            (v, air.z.atan2(air.x), beta, Some(w))
+            // Only a scenario's wind field adds the wind columns.
+            let columns = matches!(e, FlightAir::Field(_)).then_some(w);
+            (v, air.z.atan2(air.x), beta, columns)
         }
     };
     let (phi, theta, psi) = s.euler();
@@ -710,9 +813,12 @@ pub fn row_values_in(
         a.thrust_n,
         a.vectoring_rad.to_degrees(),
     ]);
-    let terms = match env {
-        None => m.terms(s, u),
-        Some(e) => m.terms_in(e, t, s, u),
+    // In a scenario's air, or the vehicle's standard atmosphere, the terms are those of the
+    // air where the ship is.
+    let terms = match (env, flight_air(m)) {
+        (Some(e), _) => m.terms_in(e, t, s, u),
+        (None, Some(standard)) => m.terms_in(&standard, t, s, u),
+        (None, None) => m.terms(s, u),
     };
     for (_, wr) in terms.named() {
         vals.extend(wr.force.iter().chain(wr.moment.iter()));
@@ -874,10 +980,15 @@ pub fn initial_condition(m: &Model, sc: &Scenario) -> Result<(State, Inputs), In
         scenario::Start::Trim {
             speed_m_s,
             climb_rad,
+            position_ned_m,
         } => {
             let tr = trim_level(m, *speed_m_s, *climb_rad, &sc.aids)?;
             report_trim(m, &format!("scenario {}", sc.spec.name), &tr);
-            Ok((tr.state, tr.inputs))
+            let state = State {
+                position_ned_m: nalgebra::Vector3::from(*position_ned_m),
+                ..tr.state
+            };
+            Ok((state, tr.inputs))
         }
         scenario::Start::Initial { state, inputs } => Ok((*state, *inputs)),
     }
@@ -984,7 +1095,7 @@ pub fn simulate_cmd(
     let (start, base) = initial_condition(&m, &sc)?;
     sc.plan.base = base;
     let mut autopilot = sc.autopilot(&start);
-    let mut env = sc.environment(&m, wind, &start, None)?;
+    let mut env = scenario_air(&sc, &m, wind, &start, None)?;
     let mut plan_ctl = sc.plan.clone();
     let fail = |e: String| {
         Failure::Input(format!(
@@ -1080,6 +1191,16 @@ pub fn simulate_cmd(
         }
     };
     let wall = t0.elapsed().as_secs_f64();
+    if let Some(gm) = m.gas() {
+        // The gas has no state of its own in a flight (docs/model.md): say where that matters.
+        let (h, atm) = (-last.position_ned_m.z, m.atmosphere());
+        if let Some(ph) = gm.gas.pressure_height_m(atm).filter(|ph| h > *ph) {
+            crate::warn!("warning: the run ended at {h:.1} m, above the pressure height {ph:.1} m: the gas there is taken as vented (a descent after venting would regain it; docs/model.md)");
+        }
+        if let Some(full) = gm.gas.ballonets_full_altitude_m(atm).filter(|f| h < *f) {
+            crate::warn!("warning: the run ended at {h:.1} m, below {full:.1} m where the ballonets are full: the envelope would go slack there (the model keeps the hull's shape)");
+        }
+    }
     let from = match sc.trim_speed() {
         Some(v) => format!("trim at {v} m/s"),
         None => format!(
@@ -1164,7 +1285,7 @@ pub fn record_csv<W: Write>(
 #[allow(clippy::too_many_arguments)]
 pub fn record_csv_in<W: Write>(
     m: &Model,
-    env: &mut TurbulentAir,
+    env: &mut FlightAir,
     initial: &State,
     ctl: &mut dyn sim::Controller,
     integrator: sim::Integrator,
@@ -1190,6 +1311,56 @@ pub fn record_csv_in<W: Write>(
             )
         },
     )
+}
+
+/// Every time-history row of a scenario flown from its start, as numbers in the columns of
+/// `time_history.csv`, with that header: the flight `simulate` makes (its air, its holds or its
+/// plan), for callers that want the numbers rather than the file (the Python package). `m` and
+/// `wind_ned_m_s` are what [`load_flight_model`] returned for `sc`.
+pub fn scenario_rows(
+    m: &Model,
+    sc: &mut Scenario,
+    wind_ned_m_s: [f64; 3],
+) -> Result<(String, Vec<f64>), String> {
+    let (start, base) = initial_condition(m, sc).map_err(|e| e.0)?;
+    sc.plan.base = base;
+    let mut env = scenario_air(sc, m, wind_ned_m_s, &start, None).map_err(|e| e.0)?;
+    let header = format!(
+        "{}{}",
+        csv_header(m),
+        if matches!(env, Some(FlightAir::Field(_))) {
+            WIND_COLUMNS
+        } else {
+            ""
+        }
+    );
+    // The rows sample their own copy of the air, kept as far ahead as the observed state (as
+    // `record_csv_in` does).
+    let mut seen = env.clone();
+    let mut autopilot = sc.autopilot(&start);
+    let mut plan_ctl = sc.plan.clone();
+    let mut vals = Vec::new();
+    let observe = |t: f64, s: &State, u: &Inputs| {
+        if let Some(e) = seen.as_mut() {
+            airship_core::Environment::step_done(e, t, &s.position_ned_m);
+        }
+        row_values_in(m, seen.as_ref(), t, s, u, &mut vals);
+        true
+    };
+    let (dur, dt, i) = (sc.duration_s, sc.output_interval_s, sc.integrator);
+    match (env.as_mut(), autopilot.as_mut()) {
+        (Some(e), ap) => {
+            let ctl: &mut dyn sim::Controller = match ap {
+                Some(ap) => ap,
+                None => &mut plan_ctl,
+            };
+            sim::simulate_sampled_in(m, e, &start, ctl, i, dur, dt, observe)
+        }
+        (None, Some(ap)) => sim::simulate_sampled_with(m, &start, ap, i, dur, dt, observe),
+        (None, None) => sim::simulate_sampled(m, &start, &sc.plan, i, dur, dt, observe),
+    }
+    .map_err(|e| format!("scenario {}: {e}", sc.spec.name))?;
+    Ok((header, vals))
 }
 
 /// What `simulate --json` reports of a scenario's air.
@@ -1244,7 +1415,7 @@ type Observer<'o> = &'o mut dyn FnMut(f64, &State, &Inputs) -> bool;
 #[allow(clippy::too_many_arguments)]
 fn record_csv_by<W: Write>(
     m: &Model,
-    mut env: Option<&mut TurbulentAir>,
+    mut env: Option<&mut FlightAir>,
     initial: &State,
     duration_s: f64,
     interval_s: f64,
@@ -1252,7 +1423,11 @@ fn record_csv_by<W: Write>(
     progress: bool,
     fly: impl FnOnce(Observer) -> Result<sim::SimStats, sim::SimError>,
 ) -> Result<Recording, String> {
-    let wind_cols = if env.is_some() { WIND_COLUMNS } else { "" };
+    let wind_cols = if matches!(env, Some(FlightAir::Field(_))) {
+        WIND_COLUMNS
+    } else {
+        ""
+    };
     writeln!(w, "{}{wind_cols}", csv_header(m)).map_err(|e| e.to_string())?;
     let rows_est = (duration_s / interval_s).floor() as usize + 2;
     let stride = rows_est.div_ceil(PLOT_ROWS).max(1);

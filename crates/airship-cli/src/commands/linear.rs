@@ -3,7 +3,7 @@
 use crate::error::Failure;
 use crate::files::OutputSet;
 use crate::input::InputError;
-use crate::output::{emit, files_json, matrix_json, wrote};
+use crate::output::{add_air, air_line, emit, files_json, matrix_json, wrote};
 use crate::plot::{write_figure, Figure, Panel, Series};
 use crate::units::SpeedArg;
 use airship_core::linear::{self, LinearModel, INPUTS, INPUT_UNITS, STATES, STATE_UNITS};
@@ -134,6 +134,10 @@ pub fn linearize_cmd(
         files = set.commit()?;
     }
     v["files"] = files_json(&files);
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let mut s = format!(
             "Linear model about level trim at {} (states {}; inputs {})\n",
@@ -184,7 +188,7 @@ fn mode_json(md: &Mode) -> Value {
 
 /// A mode sweep as `airship modes --json` prints it (without `files`).
 pub fn modes_json(m: &Model, sweep: &modes::PartialSweep) -> Value {
-    json!({
+    let mut v = json!({
         "vehicle": m.spec().name,
         "nondimensionalisation": "u, v, w / u_e; p, q, r / (u_e / V^(1/3)); angles unchanged; u_e taken as 1 m/s below 1 m/s",
         "speeds": sweep.speeds.iter().map(|s| json!({
@@ -195,7 +199,9 @@ pub fn modes_json(m: &Model, sweep: &modes::PartialSweep) -> Value {
             "modes": s.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "untrimmed": sweep.untrimmed.iter().map(|e| json!({"speed_m_s": e.speed_m_s, "reason": e.trim().map_or_else(|| e.message(), crate::commands::flight::trim_error)})).collect::<Vec<_>>(),
-    })
+    });
+    add_air(&mut v, m);
+    v
 }
 
 pub fn modes_cmd(
@@ -240,6 +246,9 @@ pub fn modes_cmd(
     };
     let mut v = modes_json(m, &sweep);
     v["files"] = files_json(&files);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     let r = sweep.speeds;
     emit(as_json, &v, || {
         let mut s = format!(
@@ -706,6 +715,10 @@ pub fn bode_cmd(
     };
     let mut v = bode_json(&d, speed, input, output);
     v["files"] = files_json(&files);
+    add_air(&mut v, m);
+    if !as_json {
+        crate::output::out(&air_line(m));
+    }
     emit(as_json, &v, || {
         let aids = crate::commands::flight::aid_summary(&lm.trim)
             .map(|a| format!("trim aids: {a}\n"))
