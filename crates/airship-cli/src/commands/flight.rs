@@ -633,7 +633,7 @@ pub enum FlightAir {
     /// The vehicle's standard atmosphere, with its steady wind.
     Standard(airship_core::StandardAir),
     /// The scenario's wind field (its rows carry the wind columns).
-    Field(TurbulentAir),
+    Field(Box<TurbulentAir>),
 }
 
 impl airship_core::Environment for FlightAir {
@@ -674,7 +674,7 @@ pub fn scenario_air(
     seed: Option<u64>,
 ) -> Result<Option<FlightAir>, InputError> {
     Ok(match sc.environment(m, wind_ned_m_s, start, seed)? {
-        Some(field) => Some(FlightAir::Field(field)),
+        Some(field) => Some(FlightAir::Field(Box::new(field))),
         None => flight_air(m).map(FlightAir::Standard),
     })
 }
