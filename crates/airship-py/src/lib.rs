@@ -985,23 +985,6 @@ fn simulate<'py>(
     })
 }
 
-/// The numeric columns of the batch summary, in the CSV's order after run, scenario, status.
-const SUMMARY_NUMBERS: [&str; 13] = [
-    "trim_thrust_n",
-    "trim_elevator_deg",
-    "final_airspeed_m_s",
-    "final_theta_deg",
-    "final_phi_deg",
-    "final_psi_deg",
-    "max_abs_q_deg_s",
-    "max_abs_r_deg_s",
-    "max_abs_phi_deg",
-    "max_abs_theta_deg",
-    "final_north_m",
-    "final_east_m",
-    "final_down_m",
-];
-
 /// Run many flights in parallel (the GIL released), as `airship batch`: `jobs` is a list of
 /// scenarios (built-in names, paths or scenario texts) or of dicts {"scenario": ..., "overrides":
 /// {dotted vehicle field: value}, "id": ...}. Returns the summary table as columns: `run`,
@@ -1128,28 +1111,14 @@ fn batch<'py>(
             "status",
             PyList::new(py, rows.iter().map(|r| r.status.as_str()))?,
         )?;
-        for (j, name) in SUMMARY_NUMBERS.iter().enumerate() {
+        for (j, name) in cli_batch::NUMBER_COLUMNS.iter().enumerate() {
             let col: Vec<f64> = rows
                 .iter()
                 .map(|r| {
                     if r.status != "ok" {
                         return f64::NAN;
                     }
-                    [
-                        r.trim_thrust_n,
-                        r.trim_elevator_deg,
-                        r.final_airspeed_m_s,
-                        r.final_theta_deg,
-                        r.final_phi_deg,
-                        r.final_psi_deg,
-                        r.max_abs_q_deg_s,
-                        r.max_abs_r_deg_s,
-                        r.max_abs_phi_deg,
-                        r.max_abs_theta_deg,
-                        r.final_north_m,
-                        r.final_east_m,
-                        r.final_down_m,
-                    ][j]
+                    r.numbers()[j]
                 })
                 .collect();
             d.set_item(*name, PyArray1::from_vec(py, col))?;

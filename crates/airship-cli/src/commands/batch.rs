@@ -43,6 +43,44 @@ pub struct RunSummary {
     pub final_down_m: f64,
 }
 
+impl RunSummary {
+    /// The numeric columns of the summary, in the order of [`NUMBER_COLUMNS`].
+    pub fn numbers(&self) -> [f64; 13] {
+        [
+            self.trim_thrust_n,
+            self.trim_elevator_deg,
+            self.final_airspeed_m_s,
+            self.final_theta_deg,
+            self.final_phi_deg,
+            self.final_psi_deg,
+            self.max_abs_q_deg_s,
+            self.max_abs_r_deg_s,
+            self.max_abs_phi_deg,
+            self.max_abs_theta_deg,
+            self.final_north_m,
+            self.final_east_m,
+            self.final_down_m,
+        ]
+    }
+}
+
+/// The names of [`RunSummary::numbers`], the summary's columns after run, scenario, status.
+pub const NUMBER_COLUMNS: [&str; 13] = [
+    "trim_thrust_n",
+    "trim_elevator_deg",
+    "final_airspeed_m_s",
+    "final_theta_deg",
+    "final_phi_deg",
+    "final_psi_deg",
+    "max_abs_q_deg_s",
+    "max_abs_r_deg_s",
+    "max_abs_phi_deg",
+    "max_abs_theta_deg",
+    "final_north_m",
+    "final_east_m",
+    "final_down_m",
+];
+
 const HEADER: &str = "run,scenario,status,trim_thrust_n,trim_elevator_deg,final_airspeed_m_s,final_theta_deg,final_phi_deg,final_psi_deg,\
 max_abs_q_deg_s,max_abs_r_deg_s,max_abs_phi_deg,max_abs_theta_deg,final_north_m,final_east_m,final_down_m";
 
@@ -215,21 +253,7 @@ pub fn summary_csv(rows: &[RunSummary]) -> String {
             s.push('\n');
             continue;
         }
-        for x in [
-            r.trim_thrust_n,
-            r.trim_elevator_deg,
-            r.final_airspeed_m_s,
-            r.final_theta_deg,
-            r.final_phi_deg,
-            r.final_psi_deg,
-            r.max_abs_q_deg_s,
-            r.max_abs_r_deg_s,
-            r.max_abs_phi_deg,
-            r.max_abs_theta_deg,
-            r.final_north_m,
-            r.final_east_m,
-            r.final_down_m,
-        ] {
+        for x in r.numbers() {
             s.push(',');
             s.push_str(b.format(x));
         }
@@ -383,4 +407,17 @@ pub fn batch_cmd(
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod number_columns {
+    #[test]
+    fn the_summary_header_names_the_numbers_in_their_order() {
+        // The Python package names its columns from NUMBER_COLUMNS and fills them from
+        // RunSummary::numbers; the CSV writes the same numbers under HEADER.
+        assert_eq!(
+            super::HEADER,
+            format!("run,scenario,status,{}", super::NUMBER_COLUMNS.join(","))
+        );
+    }
 }
