@@ -210,3 +210,45 @@ fn a_trim_at_altitude_was_taken_to_start_at_the_ground_for_the_wind_profile_and_
     let v = json_in(d.path(), &["simulate", "t.toml", "--json"]);
     assert_eq!(v["air"]["turbulence"]["altitude_m"], 100.0, "{}", v["air"]);
 }
+
+#[test]
+fn the_flight_air_forwarded_the_fields_own_answer_at_body_points() {
+    // `FlightAir` wraps the scenario's field; a method it does not forward falls back to the
+    // trait's default (each point in NED, turned into body axes), which gives the same air in
+    // other rounding and at several times the cost. Bit for bit the field's own answer.
+    use airship_cli::commands::flight::FlightAir;
+    use airship_core::atmosphere::Atmosphere;
+    use airship_core::turbulence::{self, Intensity, SpectrumModel, TurbulenceSpec, TurbulentAir};
+    use airship_core::{Environment, State};
+    use nalgebra::{UnitQuaternion, Vector3};
+    let field = turbulence::WindField {
+        atmosphere: Atmosphere::Fixed { density_kg_m3: 1.2 },
+        wind_ned_m_s: Vector3::new(2.0, -1.0, 0.0),
+        profile: None,
+        turbulence: Some(TurbulenceSpec {
+            model: SpectrumModel::Dryden,
+            scales: turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Severe, 300.0)
+                .unwrap(),
+            seed: 4,
+        }),
+        reference_altitude_m: 300.0,
+        gusts: vec![],
+    };
+    let start = State {
+        velocity_m_s: Vector3::new(12.0, 0.0, 0.0),
+        position_ned_m: Vector3::new(0.0, 0.0, -300.0),
+        ..State::rest()
+    };
+    let air = TurbulentAir::new(&field, &start, 40.0).unwrap();
+    let attitude = UnitQuaternion::from_euler_angles(0.1, 0.05, 0.7);
+    let offsets: Vec<Vector3<f64>> = (0..7)
+        .map(|k| Vector3::new(-20.0 + 6.0 * k as f64, 1.0, -2.0))
+        .collect();
+    let p = Vector3::new(30.0, -10.0, -300.0);
+    let mut want = vec![(0.0, Vector3::zeros()); 7];
+    let mut got = want.clone();
+    air.density_and_body_wind_at(&p, &attitude, &offsets, 1.5, &mut want);
+    FlightAir::Field(Box::new(air))
+        .density_and_body_wind_at(&p, &attitude, &offsets, 1.5, &mut got);
+    assert_eq!(format!("{got:?}"), format!("{want:?}"));
+}

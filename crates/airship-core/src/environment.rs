@@ -6,7 +6,7 @@
 //! file's `[environment]`, and with it every result is bit for bit what it was before the seam.
 
 use crate::atmosphere::{Atmosphere, R_AIR_J_KG_K, T0_K};
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// The air at one point and instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,6 +69,24 @@ pub trait Environment {
             *o = (a.density_kg_m3, a.wind_ned_m_s);
         }
     }
+    /// The density (kg/m^3) and the wind in body axes (m/s) at points fixed in the body, into
+    /// `out` (one pair per point): `offsets_body_m` are the points' positions from the CV in
+    /// body axes, the CV is at `position_ned_m` and `attitude` turns body axes into NED.
+    /// This is what the model asks for at the hull's panels and the fins when the air is not
+    /// uniform. The default places each point in NED, takes
+    /// [`Environment::density_and_wind_at`] there and turns the wind into body axes; an
+    /// implementation may do the same in another order (the same air to rounding).
+    #[inline]
+    fn density_and_body_wind_at(
+        &self,
+        position_ned_m: &Vector3<f64>,
+        attitude: &UnitQuaternion<f64>,
+        offsets_body_m: &[Vector3<f64>],
+        time_s: f64,
+        out: &mut [(f64, Vector3<f64>)],
+    ) {
+        body_wind_by_points(self, position_ned_m, attitude, offsets_body_m, time_s, out);
+    }
     /// Whether the air is the same at every point at a given instant (default false). When true
     /// the model samples it once, at the CV, for the whole vehicle.
     fn is_uniform(&self) -> bool {
@@ -81,6 +99,32 @@ pub trait Environment {
     /// without an environment.
     fn has_state(&self) -> bool {
         true
+    }
+}
+
+/// [`Environment::density_and_body_wind_at`] point by point: each placed in NED, the wind
+/// there turned into body axes.
+#[inline]
+pub(crate) fn body_wind_by_points<E: Environment + ?Sized>(
+    env: &E,
+    position_ned_m: &Vector3<f64>,
+    attitude: &UnitQuaternion<f64>,
+    offsets_body_m: &[Vector3<f64>],
+    time_s: f64,
+    out: &mut [(f64, Vector3<f64>)],
+) {
+    let body_to_ned = attitude.to_rotation_matrix().into_inner();
+    const CHUNK: usize = 8;
+    for (offsets, out) in offsets_body_m.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+        let mut points = [*position_ned_m; CHUNK];
+        for (p, r) in points.iter_mut().zip(offsets) {
+            *p += body_to_ned * r;
+        }
+        let n = offsets.len().min(out.len());
+        env.density_and_wind_at(&points[..n], time_s, &mut out[..n]);
+        for o in out[..n].iter_mut() {
+            o.1 = body_to_ned.tr_mul(&o.1);
+        }
     }
 }
 

@@ -25,7 +25,7 @@ use crate::terms::control_surface::{Flap, FlapCoefficients, SurfaceCommands};
 use crate::terms::fin_normal::{FinBatch, FinFlow};
 use crate::terms::hull_viscous::PANELS;
 use crate::terms::{added_mass, axial_drag, gravity, inertia, AirMotion, Wrench};
-use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -453,13 +453,21 @@ impl Model {
         w
     }
 
-    /// The added-mass blocks at a density: the precomputed ones at the model's own.
+    /// `f` of the added-mass blocks at a density: the precomputed ones at the model's own (by
+    /// reference: a copy of the 36 entries cost as much as using them), else scaled from the
+    /// blocks per unit density.
     #[inline(always)]
-    fn blocks_at(&self, rho: f64, own: &Blocks, unit: &Matrix6<f64>) -> Blocks {
+    fn with_blocks_at<R>(
+        &self,
+        rho: f64,
+        own: &Blocks,
+        unit: &Matrix6<f64>,
+        f: impl FnOnce(&Blocks) -> R,
+    ) -> R {
         if rho == self.rho {
-            *own
+            f(own)
         } else {
-            Blocks::of(&(unit * rho))
+            f(&Blocks::of(&(unit * rho)))
         }
     }
 
@@ -477,8 +485,28 @@ impl Model {
         sink: &mut S,
     ) -> f64 {
         let cv = env.air(&s.position_ned_m, t);
+        let uniform = env.is_uniform();
+        // Air that is not uniform is sampled, in one call, at the crossflow region's panels and
+        // the first batch of fins' reference points without waiting for the CV's air, so that the
+        // two lookups overlap (each is a long chain of dependent operations; measured: sampling
+        // after the CV's air is known costs 7 % more per derivative). The panels are those of the
+        // construction the ground velocity picks; the air-relative velocity picks below, and in
+        // the rare mismatch (a wind from astern faster than the ship) they are sampled again.
+        let mut sampled = [(0.0, Vector3::zeros()); PANELS + FinBatch::LANES];
+        let sampled_reverse = s.velocity_m_s.x < 0.0;
+        let first_fins = self.fins.len().min(FinBatch::LANES);
+        if !uniform {
+            let n = PANELS + first_fins;
+            env.density_and_body_wind_at(
+                &s.position_ned_m,
+                &s.attitude,
+                &self.sample_points[usize::from(sampled_reverse)][..n],
+                t,
+                &mut sampled[..n],
+            );
+        }
         let to_body = |v: &Vector3<f64>| {
-            if *v == Vector3::zeros() {
+            if v.x == 0.0 && v.y == 0.0 && v.z == 0.0 {
                 Vector3::zeros()
             } else {
                 s.attitude.inverse_transform_vector(v)
@@ -494,21 +522,25 @@ impl Model {
         let own_density = rho == self.rho;
         let still_air = wind_b == Vector3::zeros();
         let steady_air = air_accel_b == Vector3::zeros();
-        if !S::ITEMISED && still_air && own_density {
+        // A uniform steady wind keeps the two terms apart, bit for bit as before air that varies
+        // along the hull existed.
+        if !S::ITEMISED && own_density && (still_air || !uniform) {
             // Rigid-body inertial + added-mass coupling: -C(M + M_A) at the one velocity (M_A as the
-            // coupling takes it).
+            // coupling takes it); in wind, the same momentum plus the rigid body's share of it.
             let v = &air.v_air;
             let w = &air.omega;
             let ph = self
                 .total_mass
                 .apply(&Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z));
+            let p = Vector3::new(ph[0], ph[1], ph[2]);
+            let h = Vector3::new(ph[3], ph[4], ph[5]);
             sink.add(
                 Term::AddedMassCoupling,
-                added_mass::kirchhoff(
-                    &air,
-                    &Vector3::new(ph[0], ph[1], ph[2]),
-                    &Vector3::new(ph[3], ph[4], ph[5]),
-                ),
+                if still_air {
+                    added_mass::kirchhoff(&air, &p, &h)
+                } else {
+                    added_mass::kirchhoff_in_wind(&air, &p, &h, self.mass_kg, &self.cg_m, &wind_b)
+                },
             );
         } else {
             sink.add(
@@ -521,39 +553,45 @@ impl Model {
                     &s.omega_rad_s,
                 ),
             );
-            let blocks = self.blocks_at(rho, &self.coupling_blocks, &self.coupling_unit);
-            sink.add(Term::AddedMassCoupling, added_mass::coupling(&blocks, &air));
+            let coupling =
+                self.with_blocks_at(rho, &self.coupling_blocks, &self.coupling_unit, |b| {
+                    added_mass::coupling(b, &air)
+                });
+            sink.add(Term::AddedMassCoupling, coupling);
         }
         if !(still_air && steady_air) {
-            let blocks = self.blocks_at(rho, &self.added_mass_blocks, &self.added_mass_unit);
-            let mut w = Wrench::ZERO;
-            if !still_air {
-                w += added_mass::steady_wind(&blocks, &s.omega_rad_s, &wind_b);
-            }
-            if !steady_air {
-                w += added_mass::accelerating_air(&blocks, &air_accel_b);
-            }
+            let w = self.with_blocks_at(
+                rho,
+                &self.added_mass_blocks,
+                &self.added_mass_unit,
+                |blocks| {
+                    let mut w = Wrench::ZERO;
+                    if !still_air {
+                        w += added_mass::steady_wind(blocks, &s.omega_rad_s, &wind_b);
+                    }
+                    if !steady_air {
+                        w += added_mass::accelerating_air(blocks, &air_accel_b);
+                    }
+                    w
+                },
+            );
             sink.add(Term::AddedMassWind, w);
         }
-        let uniform = env.is_uniform();
-        // Air that is not uniform is sampled at many points: one rotation matrix serves them all
-        // (the uniform path keeps the quaternion, bit for bit as before).
-        let rot = if uniform {
-            Matrix3::identity()
-        } else {
-            *s.attitude.to_rotation_matrix().matrix()
-        };
         let hull_viscous = if uniform {
             self.crossflow.eval(rho, &air)
         } else {
-            // The crossflow region's panels each see the air where they are.
-            let panels = &self.crossflow.stations(&air).panels;
-            let axis = rot.column(0).into_owned();
-            let points = panels.x_m.map(|x| s.position_ned_m + axis * x);
-            let mut here = [(rho, cv.wind_ned_m_s); PANELS];
-            env.density_and_wind_at(&points, t, &mut here);
-            let rho_p = here.map(|h| h.0);
-            let dw = here.map(|h| rot.tr_mul(&(h.1 - cv.wind_ned_m_s)));
+            let reverse = air.v_air.x < 0.0;
+            if reverse != sampled_reverse {
+                env.density_and_body_wind_at(
+                    &s.position_ned_m,
+                    &s.attitude,
+                    &self.sample_points[usize::from(reverse)][..PANELS],
+                    t,
+                    &mut sampled[..PANELS],
+                );
+            }
+            let rho_p = std::array::from_fn(|j| sampled[j].0);
+            let dw = std::array::from_fn(|j| sampled[j].1 - wind_b);
             self.crossflow.eval_panels(&rho_p, &dw, &air)
         };
         sink.add(Term::HullViscous, hull_viscous);
@@ -569,35 +607,62 @@ impl Model {
         sink.add(Term::External, u.external);
         // Flows first, a few fins at a time: their arctangents are independent and overlap. The
         // terms that do not need the incidence go in before those that do.
-        for (fins, batch) in self.fins.chunks(FinBatch::LANES).zip(&self.fin_batches) {
+        for (k, (fins, batch)) in self
+            .fins
+            .chunks(FinBatch::LANES)
+            .zip(&self.fin_batches)
+            .enumerate()
+        {
             // Air that is not uniform is sampled at each fin's reference point: its own wind
-            // (the air motion's velocity) and density.
-            let mut local = [(rho, air); FinBatch::LANES];
+            // (the air motion's velocity) and density, kept one array per component (the
+            // packed flows read them two lanes at a time).
+            let mut rho_f = [rho; FinBatch::LANES];
+            let v = &air.v_air;
+            let mut v_f = [
+                [v.x; FinBatch::LANES],
+                [v.y; FinBatch::LANES],
+                [v.z; FinBatch::LANES],
+            ];
             if !uniform {
-                let mut points = [s.position_ned_m; FinBatch::LANES];
-                for (p, fin) in points.iter_mut().zip(fins) {
-                    *p += rot * fin.aero.geom.reference_point_m;
-                }
-                let mut here = [(rho, cv.wind_ned_m_s); FinBatch::LANES];
+                let mut more = [(rho, wind_b); FinBatch::LANES];
                 let n = fins.len();
-                env.density_and_wind_at(&points[..n], t, &mut here[..n]);
-                for (at, h) in local.iter_mut().zip(&here[..n]) {
-                    *at = (
-                        h.0,
-                        AirMotion {
-                            v_air: s.velocity_m_s - rot.tr_mul(&h.1),
-                            omega: s.omega_rad_s,
-                        },
+                let here = if k == 0 {
+                    &sampled[PANELS..PANELS + n]
+                } else {
+                    env.density_and_body_wind_at(
+                        &s.position_ned_m,
+                        &s.attitude,
+                        &self.fin_points[k][..n],
+                        t,
+                        &mut more[..n],
                     );
+                    &more[..n]
+                };
+                let g = &s.velocity_m_s;
+                for (i, h) in here.iter().enumerate() {
+                    rho_f[i] = h.0;
+                    v_f[0][i] = g.x - h.1.x;
+                    v_f[1][i] = g.y - h.1.y;
+                    v_f[2][i] = g.z - h.1.z;
                 }
             }
+            let motion = |i: usize| {
+                if uniform {
+                    air
+                } else {
+                    AirMotion {
+                        v_air: Vector3::new(v_f[0][i], v_f[1][i], v_f[2][i]),
+                        omega: s.omega_rad_s,
+                    }
+                }
+            };
             let flows = match batch {
                 Some(b) if uniform => b.flows(rho, &air),
-                Some(b) => b.flows_each(&local),
+                Some(b) => b.flows_each(&rho_f, &v_f, &s.omega_rad_s),
                 None => {
                     let mut flows = [FinFlow::default(); FinBatch::LANES];
-                    for ((fl, fin), at) in flows.iter_mut().zip(fins).zip(&local) {
-                        *fl = fin.aero.flow(at.0, &at.1);
+                    for (i, (fl, fin)) in flows.iter_mut().zip(fins).enumerate() {
+                        *fl = fin.aero.flow(rho_f[i], &motion(i));
                     }
                     flows
                 }
@@ -606,20 +671,19 @@ impl Model {
             // point, loading and downwash); the axial velocity is the same at both reference points.
             let mut reversed = [false; FinBatch::LANES];
             let mut flows = flows;
-            for (((flow, fin), rev), at) in
-                flows.iter_mut().zip(fins).zip(&mut reversed).zip(&local)
+            for (i, ((flow, fin), rev)) in flows.iter_mut().zip(fins).zip(&mut reversed).enumerate()
             {
                 if flow.u < 0.0 {
-                    *flow = fin.reverse.aero.flow(at.0, &at.1);
+                    *flow = fin.reverse.aero.flow(rho_f[i], &motion(i));
                     *rev = true;
                 }
             }
-            for ((flow, fin), at) in flows.iter().zip(fins).zip(&local) {
-                sink.add(Term::AxialDragFins, fin.aero.axial_drag(at.0, flow));
+            for ((flow, fin), &rho) in flows.iter().zip(fins).zip(&rho_f) {
+                sink.add(Term::AxialDragFins, fin.aero.axial_drag(rho, flow));
                 if let Some(flap) = &fin.flap {
                     let k = flap_coefficients(flap);
                     if k.delta_rad != 0.0 {
-                        sink.add(Term::ControlSurfaces, flap.force(at.0, flow, &k));
+                        sink.add(Term::ControlSurfaces, flap.force(rho, flow, &k));
                     }
                 }
             }
@@ -672,11 +736,18 @@ impl Model {
                 w += if uniform {
                     b.eval(rho, &air)
                 } else {
-                    let here = env.air(&(s.position_ned_m + rot * b.position_m), t);
+                    let mut here = [(rho, wind_b)];
+                    env.density_and_body_wind_at(
+                        &s.position_ned_m,
+                        &s.attitude,
+                        std::slice::from_ref(&b.position_m),
+                        t,
+                        &mut here,
+                    );
                     b.eval(
-                        here.density_kg_m3,
+                        here[0].0,
                         &AirMotion {
-                            v_air: s.velocity_m_s - rot.tr_mul(&here.wind_ned_m_s),
+                            v_air: s.velocity_m_s - here[0].1,
                             omega: s.omega_rad_s,
                         },
                     )

@@ -13,7 +13,7 @@ use crate::terms::body_drag::DragBody;
 use crate::terms::control_surface::{Flap, SurfaceCommands};
 use crate::terms::fin_downwash::DownwashGeometry;
 use crate::terms::fin_normal::{FinAero, FinBatch};
-use crate::terms::hull_viscous::CrossflowGeometry;
+use crate::terms::hull_viscous::{CrossflowGeometry, PANELS};
 use crate::terms::thrust::Thruster;
 use crate::vehicle::{
     show, FinAddedMassCoupling, InertiaPoint, SpecError, ThrusterSpec, VehicleSpec,
@@ -92,6 +92,12 @@ pub struct Model {
     pub(crate) fins: Vec<FinModel>,
     /// The fins in batches of FinBatch::LANES, each with its packed flow geometry if it has one.
     pub(crate) fin_batches: Vec<Option<FinBatch>>,
+    /// Where air that is not uniform is sampled, in body axes (m from the CV): the middles of
+    /// the crossflow region's panels, of the nose-leading and of the tail-leading construction,
+    /// each followed by the first batch of fins' reference points; geometry only, so kept here.
+    pub(crate) sample_points: [[Vector3<f64>; PANELS + FinBatch::LANES]; 2],
+    /// Each batch of fins' reference points (body axes, m from the CV).
+    pub(crate) fin_points: Vec<[Vector3<f64>; FinBatch::LANES]>,
     pub(crate) thrusters: Vec<Thruster>,
     /// Whether any thruster depends on the state (airspeed table, fade, rudder drive, own
     /// vectoring): those are evaluated at every state, the plain ones kept in the cache.
@@ -1079,6 +1085,26 @@ impl Model {
                 .chunks(FinBatch::LANES)
                 .map(|c| FinBatch::new(c.iter().map(|f| &f.aero)))
                 .collect(),
+            sample_points: [&crossflow.forward, &crossflow.reverse].map(|st| {
+                let mut p = [Vector3::zeros(); PANELS + FinBatch::LANES];
+                for (p, x) in p.iter_mut().zip(st.panels.x_m) {
+                    p.x = x;
+                }
+                for (p, fin) in p[PANELS..].iter_mut().zip(&fins) {
+                    *p = fin.aero.geom.reference_point_m;
+                }
+                p
+            }),
+            fin_points: fins
+                .chunks(FinBatch::LANES)
+                .map(|c| {
+                    let mut p = [Vector3::zeros(); FinBatch::LANES];
+                    for (p, fin) in p.iter_mut().zip(c) {
+                        *p = fin.aero.geom.reference_point_m;
+                    }
+                    p
+                })
+                .collect(),
             fins,
             thrusters: spec
                 .thrusters
@@ -1450,10 +1476,16 @@ mod tests {
             for w in omegas {
                 let each: [(f64, AirMotion); FinBatch::LANES] =
                     std::array::from_fn(|i| (1.0 + 0.1 * i as f64, air(v[i], w)));
-                let got = batch.flows_each(&each);
+                let rho = each.map(|e| e.0);
+                let v_air: [[f64; FinBatch::LANES]; 3] =
+                    std::array::from_fn(|k| each.map(|e| e.1.v_air[k]));
+                let omega = each[0].1.omega;
+                let got = batch.flows_each(&rho, &v_air, &omega);
                 assert_eq!(
                     got.map(|f| bits(&f)),
-                    batch.flows_each_scalar(&each).map(|f| bits(&f))
+                    batch
+                        .flows_each_scalar(&rho, &v_air, &omega)
+                        .map(|f| bits(&f))
                 );
                 for (i, fin) in m.fins.iter().enumerate() {
                     let want = fin.aero.flow(each[i].0, &each[i].1);

@@ -62,11 +62,11 @@
 //! steady-wind result.
 
 use crate::atmosphere::Atmosphere;
-use crate::environment::{AirSample, Environment};
+use crate::environment::{body_wind_by_points, AirSample, Environment};
 use crate::eom::State;
 use crate::fastmath;
 use crate::vehicle::SpecError;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
 const FT: f64 = 0.3048;
@@ -791,18 +791,135 @@ impl Pattern {
     /// (value, slope d/dξ) of the three components at ξ; held at the ends.
     #[inline]
     fn at(&self, xi: f64) -> ([f64; 3], [f64; 3]) {
+        match self.interval(xi) {
+            Ok((a, b, f)) => (
+                std::array::from_fn(|k| a[k] + f * (b[k] - a[k])),
+                std::array::from_fn(|k| (b[k] - a[k]) * self.inv_dx),
+            ),
+            Err(end) => (end, [0.0; 3]),
+        }
+    }
+
+    /// The value alone: the same numbers as [`Pattern::at`]'s first.
+    #[inline(always)]
+    fn value_at(&self, xi: f64) -> [f64; 3] {
+        match self.interval(xi) {
+            Ok((a, b, f)) => std::array::from_fn(|k| a[k] + f * (b[k] - a[k])),
+            Err(end) => end,
+        }
+    }
+
+    /// The grid interval ξ lies in and the fraction along it, or the end sample it is beyond.
+    #[inline(always)]
+    fn interval(&self, xi: f64) -> Result<([f64; 3], [f64; 3], f64), [f64; 3]> {
         let s = (xi - self.xi_first) * self.inv_dx;
         if !(s > 0.0 && s < self.top) {
             let end = if s > 0.0 { self.samples.len() - 1 } else { 0 };
-            return (self.samples[end], [0.0; 3]);
+            return Err(self.samples[end]);
         }
-        let i = s as usize;
-        let f = s - i as f64;
-        let (a, b) = (self.samples[i], self.samples[i + 1]);
-        (
-            std::array::from_fn(|k| a[k] + f * (b[k] - a[k])),
-            std::array::from_fn(|k| (b[k] - a[k]) * self.inv_dx),
+        // 0 < s < len - 1 < 2^53: the signed conversion is exact, and cheaper than the unsigned
+        // one, which x86-64 lacks.
+        let k = s as i64;
+        // i <= len - 2 already (s < len - 1); the bound only spares the checks.
+        let i = (k as usize).min(self.samples.len() - 2);
+        Ok((self.samples[i], self.samples[i + 1], s - k as f64))
+    }
+}
+
+/// The pattern's axes and the steady wind in body axes, for [`TurbulentAir`]'s wind at points
+/// fixed in the body.
+struct BodyAxes {
+    /// ê, the lateral axis and down.
+    e: Vector3<f64>,
+    l: Vector3<f64>,
+    d: Vector3<f64>,
+    /// The steady wind.
+    w: Vector3<f64>,
+}
+
+impl BodyAxes {
+    /// The wind at offset `r` (body axes) of a CV at ξ = `xi_cv`.
+    #[inline(always)]
+    fn wind(&self, pat: &Pattern, xi_cv: f64, r: &Vector3<f64>) -> Vector3<f64> {
+        let (e, l, d, w) = (&self.e, &self.l, &self.d, &self.w);
+        let [u, v, z] = pat.value_at(xi_cv + ((e.x * r.x + e.y * r.y) + e.z * r.z));
+        Vector3::new(
+            w.x + ((e.x * u + l.x * v) + d.x * z),
+            w.y + ((e.y * u + l.y * v) + d.y * z),
+            w.z + ((e.z * u + l.z * v) + d.z * z),
         )
+    }
+
+    /// [`BodyAxes::wind`] two points at a time with SSE2, operation for operation; returns how
+    /// many points it did (a last odd one is left to the scalar path, as is a pair of which
+    /// either point lies beyond the pattern's ends).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn winds_sse2(
+        &self,
+        pat: &Pattern,
+        xi_cv: f64,
+        rho: f64,
+        offsets: &[Vector3<f64>],
+        out: &mut [(f64, Vector3<f64>)],
+    ) -> usize {
+        use safe_arch::*;
+        let c = set_splat_m128d;
+        let (e, l, d, w) = (&self.e, &self.l, &self.d, &self.w);
+        // Below 2^31 the truncation to i32 is the scalar path's to i64.
+        let top = c(pat.top.min(2_147_483_647.0));
+        let (first, inv) = (c(pat.xi_first), c(pat.inv_dx));
+        let zero = c(0.0);
+        let last = pat.samples.len() - 1;
+        let pairs = offsets.len() / 2;
+        for (r, o) in offsets.chunks_exact(2).zip(out.chunks_exact_mut(2)) {
+            let two = |f: fn(&Vector3<f64>) -> f64| m128d::from_array([f(&r[0]), f(&r[1])]);
+            let (rx, ry, rz) = (two(|v| v.x), two(|v| v.y), two(|v| v.z));
+            let dot = add_m128d(
+                add_m128d(mul_m128d(c(e.x), rx), mul_m128d(c(e.y), ry)),
+                mul_m128d(c(e.z), rz),
+            );
+            let s = mul_m128d(sub_m128d(add_m128d(c(xi_cv), dot), first), inv);
+            let inside = bitand_m128d(cmp_gt_mask_m128d(s, zero), cmp_lt_mask_m128d(s, top));
+            if move_mask_m128d(inside) != 0b11 {
+                for (r, o) in r.iter().zip(o.iter_mut()) {
+                    *o = (rho, self.wind(pat, xi_cv, r));
+                }
+                continue;
+            }
+            let k = truncate_m128d_to_m128i(s);
+            let f = sub_m128d(s, convert_to_m128d_from_lower2_i32_m128i(k));
+            let [i0, i1, _, _] = <[i32; 4]>::from(k);
+            let (i0, i1) = ((i0 as usize).min(last - 1), (i1 as usize).min(last - 1));
+            let (a0, b0, a1, b1) = (
+                &pat.samples[i0],
+                &pat.samples[i0 + 1],
+                &pat.samples[i1],
+                &pat.samples[i1 + 1],
+            );
+            let comp = |j: usize| {
+                let a = m128d::from_array([a0[j], a1[j]]);
+                let b = m128d::from_array([b0[j], b1[j]]);
+                add_m128d(a, mul_m128d(f, sub_m128d(b, a)))
+            };
+            let (u, v, z) = (comp(0), comp(1), comp(2));
+            let out_axis = |ex: f64, lx: f64, dx: f64, wx: f64| {
+                add_m128d(
+                    c(wx),
+                    add_m128d(
+                        add_m128d(mul_m128d(c(ex), u), mul_m128d(c(lx), v)),
+                        mul_m128d(c(dx), z),
+                    ),
+                )
+                .to_array()
+            };
+            let x = out_axis(e.x, l.x, d.x, w.x);
+            let y = out_axis(e.y, l.y, d.y, w.y);
+            let zz = out_axis(e.z, l.z, d.z, w.z);
+            o[0] = (rho, Vector3::new(x[0], y[0], zz[0]));
+            o[1] = (rho, Vector3::new(x[1], y[1], zz[1]));
+        }
+        2 * pairs
     }
 }
 
@@ -998,6 +1115,20 @@ impl TurbulentAir {
         }
     }
 
+    /// [`Environment::density_and_body_wind_at`] point by point, for air with a profile, gusts
+    /// or the standard atmosphere: apart, so that the common case carries none of its constants.
+    #[inline(never)]
+    fn body_wind_anywhere(
+        &self,
+        position_ned_m: &Vector3<f64>,
+        attitude: &UnitQuaternion<f64>,
+        offsets_body_m: &[Vector3<f64>],
+        t: f64,
+        out: &mut [(f64, Vector3<f64>)],
+    ) {
+        body_wind_by_points(self, position_ned_m, attitude, offsets_body_m, t, out);
+    }
+
     /// The wind at a point (NED) and, with `SLOPES`, its slope d/dξ and the profile's dW/dh
     /// (zeros without): one code for [`Environment::air`] and
     /// [`Environment::density_and_wind_at`], so that both give the same wind.
@@ -1077,6 +1208,50 @@ impl Environment for TurbulentAir {
         }
     }
 
+    fn density_and_body_wind_at(
+        &self,
+        position_ned_m: &Vector3<f64>,
+        attitude: &UnitQuaternion<f64>,
+        offsets_body_m: &[Vector3<f64>],
+        t: f64,
+        out: &mut [(f64, Vector3<f64>)],
+    ) {
+        // Turbulence in air of one density without a profile or gusts: the pattern is a function
+        // of ξ alone, and ξ of a point fixed in the body is the CV's plus ê in body axes dotted
+        // with its offset. The wind is then formed in body axes from the pattern's axes in body
+        // axes (turned once, not per point): W_b + ê_b u + l_b v + d_b w.
+        let (Atmosphere::Fixed { density_kg_m3 }, None, true, Some(pat)) = (
+            self.atmosphere,
+            &self.profile,
+            self.gusts.is_empty(),
+            &self.pattern,
+        ) else {
+            return self.body_wind_anywhere(position_ned_m, attitude, offsets_body_m, t, out);
+        };
+        let xi_cv = self.xi_m(position_ned_m, t);
+        let body_to_ned = attitude.to_rotation_matrix().into_inner();
+        let axes = BodyAxes {
+            e: body_to_ned.tr_mul(&self.along),
+            l: body_to_ned.tr_mul(&self.lateral),
+            d: body_to_ned.row(2).transpose(),
+            w: body_to_ned.tr_mul(&self.wind_ned),
+        };
+        let n = offsets_body_m.len().min(out.len());
+        #[cfg(target_arch = "x86_64")]
+        let done = axes.winds_sse2(
+            pat,
+            xi_cv,
+            density_kg_m3,
+            &offsets_body_m[..n],
+            &mut out[..n],
+        );
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = 0;
+        for (r, o) in offsets_body_m[done..n].iter().zip(&mut out[done..n]) {
+            *o = (density_kg_m3, axes.wind(pat, xi_cv, r));
+        }
+    }
+
     fn step_done(&mut self, t: f64, position_ned_m: &Vector3<f64>) {
         let xi = self.xi_m(position_ned_m, t);
         let reach = self.reach_m;
@@ -1123,5 +1298,64 @@ mod tests {
             (q - 1.5f64.powi(2) * (1.0 - phi * phi)).abs() < 1e-13,
             "{q}"
         );
+    }
+    /// The paired (SSE2) winds at body points against the point-by-point ones, bit for bit:
+    /// pairs inside the pattern, pairs with one or both points beyond its ends (held there), and
+    /// points exactly on grid nodes.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn paired_body_winds_are_the_point_by_point_ones_bit_for_bit() {
+        let field = WindField {
+            atmosphere: Atmosphere::Fixed { density_kg_m3: 1.2 },
+            wind_ned_m_s: Vector3::new(2.0, 1.0, 0.0),
+            profile: None,
+            turbulence: Some(TurbulenceSpec {
+                model: SpectrumModel::VonKarman,
+                scales: mil_scales(SpectrumModel::VonKarman, Intensity::Severe, 300.0).unwrap(),
+                seed: 11,
+            }),
+            reference_altitude_m: 300.0,
+            gusts: vec![],
+        };
+        let start = State {
+            velocity_m_s: Vector3::new(10.0, 0.0, 0.0),
+            position_ned_m: Vector3::new(0.0, 0.0, -300.0),
+            ..State::rest()
+        };
+        let air = TurbulentAir::new(&field, &start, 60.0).unwrap();
+        let pat = air.pattern.as_ref().unwrap();
+        let axes = BodyAxes {
+            e: Vector3::new(0.96, 0.2, -0.19),
+            l: Vector3::new(-0.2, 0.97, 0.05),
+            d: Vector3::new(0.19, 0.0, 0.98),
+            w: Vector3::new(1.5, -0.3, 0.2),
+        };
+        let xi_cv = 12.34;
+        let node = (pat.xi_first + 40.0 * pat.dx - xi_cv) / axes.e.x;
+        let offsets: Vec<Vector3<f64>> = [
+            (-30.0, 2.0, 1.0),
+            (-25.0, -2.0, 0.5),
+            (node, 0.0, 0.0),
+            (5.0, 0.0, -3.0),
+            (1e4, 0.0, 0.0),
+            (-20.0, 1.0, 1.0),
+            (-1e4, 0.0, 0.0),
+            (1e4, 1.0, 0.0),
+            (3.0, 3.0, 3.0),
+        ]
+        .into_iter()
+        .map(|(x, y, z)| Vector3::new(x, y, z))
+        .collect();
+        let mut out = vec![(0.0, Vector3::zeros()); offsets.len()];
+        let done = axes.winds_sse2(pat, xi_cv, 1.2, &offsets, &mut out);
+        assert_eq!(done, 8);
+        for (r, (rho, w)) in offsets.iter().zip(&out).take(done) {
+            assert_eq!(*rho, 1.2);
+            assert_eq!(
+                w.map(f64::to_bits),
+                axes.wind(pat, xi_cv, r).map(f64::to_bits),
+                "{r}"
+            );
+        }
     }
 }

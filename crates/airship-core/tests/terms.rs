@@ -283,6 +283,49 @@ fn munk_moment_sign_magnitude_and_axial_limit() {
 }
 
 #[test]
+fn inertial_and_coupling_in_wind_are_one_kirchhoff_expression_in_the_total_momentum() {
+    // In a wind the rigid-body terms (Eq. 3) act at the inertial velocity v and the added-mass
+    // coupling (Eq. 6) at the air-relative v_r = v - v_w. `kirchhoff_in_wind` forms both from
+    // (M + M_A)(v_r, w), the momentum the model already has, plus the rigid body's part
+    // (m v_w, m r_g x v_w). Reference: the two terms evaluated apart, as they are in a uniform
+    // wind. The CG is off the CV and M_A is the Skyship-500's, fins included, so every product
+    // of inertia and coupling block is exercised. Tolerance 1e-12 relative: the same products
+    // summed in another order.
+    let m = common::skyship();
+    let coupling = Blocks::of(m.coupling_added_mass());
+    // A CG off the CV in all three axes, and the rigid-body mass matrix of Eq. (2) for it.
+    let cg = m.cg_m() + Vector3::new(0.4, -0.2, 0.9);
+    let mut rb = Matrix6::zeros();
+    let s = cg.cross_matrix() * m.mass_kg();
+    rb.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(nalgebra::Matrix3::identity() * m.mass_kg()));
+    rb.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+    rb.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+    rb.fixed_view_mut::<3, 3>(3, 3).copy_from(m.inertia_cv());
+    let total = Blocks::of(&(rb + m.coupling_added_mass()));
+    for (v, w, wind) in [
+        ([12.0, -2.0, 3.0], [0.05, -0.1, 0.2], [3.0, -1.0, 0.5]),
+        ([-4.0, 1.0, -0.5], [-0.3, 0.02, 0.07], [-6.0, 2.0, 1.0]),
+        ([0.0, 0.0, 0.0], [0.1, 0.0, -0.2], [0.0, 4.0, 0.0]),
+    ] {
+        let (v, w, wind) = (Vector3::from(v), Vector3::from(w), Vector3::from(wind));
+        let a = AirMotion {
+            v_air: v - wind,
+            omega: w,
+        };
+        let p = total.m11 * a.v_air + total.m12 * w;
+        let h = total.m21 * a.v_air + total.m22 * w;
+        let got = added_mass::kirchhoff_in_wind(&a, &p, &h, m.mass_kg(), &cg, &wind);
+        let want = airship_core::terms::inertia::inertial(m.mass_kg(), &cg, m.inertia_cv(), &v, &w)
+            + added_mass::coupling(&coupling, &a);
+        let scale = want.force.norm() + want.moment.norm();
+        assert!(scale > 1.0);
+        let d = (got.force - want.force).norm() + (got.moment - want.moment).norm();
+        assert!(d <= 1e-12 * scale, "{got:?} vs {want:?}");
+    }
+}
+
+#[test]
 fn added_mass_coupling_matches_the_component_form_of_kirchhoffs_equations() {
     // Replaces a "does no work" check, which holds for any matrix. For a diagonal M_A (the bare
     // ellipsoid, Eq. 8) Kirchhoff's equations written out by component (Imlay 1961, DTMB Rep. 1528;

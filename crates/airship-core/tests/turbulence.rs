@@ -596,3 +596,162 @@ fn the_batched_density_and_wind_are_the_pointwise_air_bit_for_bit() {
         }
     }
 }
+
+/// Turbulence alone in air of one density: the case `TurbulentAir` answers at points fixed in the
+/// body from the CV's pattern coordinate instead of point by point.
+fn plain_turbulence(m: &Model, seed: u64) -> WindField {
+    let mut f = field(m);
+    f.wind_ned_m_s = Vector3::new(3.0, -2.0, 0.0);
+    f.turbulence = Some(TurbulenceSpec {
+        model: SpectrumModel::Dryden,
+        scales: turbulence::mil_scales(SpectrumModel::Dryden, Intensity::Severe, 300.0).unwrap(),
+        seed,
+    });
+    f
+}
+
+#[test]
+fn winds_at_points_fixed_in_the_body_are_the_winds_there_turned_into_body_axes() {
+    // Reference: the field at each point placed in NED (`air`), turned into body axes. The field
+    // forms xi of a body point as the CV's plus e_b . r and the wind from its axes in body axes:
+    // the same sums in another order. Tolerance 1e-11 m/s: a few ulps of xi (<= 1e-12 m at
+    // 3 km) times the pattern's slope (severe: under 10 m/s per m on its 1 m grid), and a few ulps
+    // of winds under 30 m/s. Points beyond the generated pattern (3 km ahead and behind), an odd
+    // count (the paired path's last point is done alone), and a field with a profile, gusts and
+    // the standard atmosphere (answered point by point) are included.
+    let m = common::skyship();
+    let mut full = plain_turbulence(&m, 5);
+    full.atmosphere = Atmosphere::Isa {
+        temperature_offset_k: -5.0,
+    };
+    full.profile = Some(WindProfile::Power {
+        exponent: 0.143,
+        reference_height_m: 10.0,
+    });
+    full.gusts = vec![Gust {
+        direction_ned: Vector3::new(0.0, 0.3, -1.0),
+        amplitude_m_s: 3.0,
+        length_m: 40.0,
+        start_s: 0.5,
+    }];
+    let offsets: Vec<Vector3<f64>> = (0..13)
+        .map(|k| {
+            let k = k as f64;
+            Vector3::new(
+                -40.0 + 7.0 * k,
+                3.0 * (k * 0.9).sin(),
+                4.0 * (k * 0.4).cos(),
+            )
+        })
+        .chain([
+            Vector3::new(3000.0, 0.0, 0.0),
+            Vector3::new(-3000.0, 1.0, 0.0),
+        ])
+        .collect();
+    for f in [plain_turbulence(&m, 5), full] {
+        let air = TurbulentAir::new(&f, &northward(), m.hull().length_m).unwrap();
+        for s in states() {
+            for t in [0.0, 0.7, 2.5] {
+                let mut got = vec![(0.0, Vector3::zeros()); offsets.len()];
+                air.density_and_body_wind_at(&s.position_ned_m, &s.attitude, &offsets, t, &mut got);
+                for (r, (rho, w)) in offsets.iter().zip(&got) {
+                    let want = air.air(&(s.position_ned_m + s.attitude * r), t);
+                    let want_b = s.attitude.inverse_transform_vector(&want.wind_ned_m_s);
+                    assert_eq!(*rho, want.density_kg_m3);
+                    assert!((w - want_b).norm() < 1e-11, "{r} {t}: {w} vs {want_b}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_derivative_in_plain_turbulence_is_the_one_from_the_field_point_by_point() {
+    // The model in the field answered at body points (the fast path) against the same field
+    // asked one NED point at a time. Tolerance 1e-12 relative to the accelerations: the winds
+    // agree to 1e-11 m/s (previous test) at airspeeds of 10-25 m/s.
+    let m = common::skyship();
+    let air = TurbulentAir::new(&plain_turbulence(&m, 9), &northward(), m.hull().length_m).unwrap();
+    let u = Inputs {
+        elevator_rad: 0.05,
+        rudder_rad: -0.1,
+        thrust_n: 1000.0,
+        ..Default::default()
+    };
+    for s in states() {
+        for t in [0.0, 1.3, 2.0] {
+            let a = m.accelerations_in(&air, t, &s, &u);
+            let b = m.accelerations_in(&OnePointAtATime(&air), t, &s, &u);
+            assert!((a - b).norm() <= 1e-12 * b.norm(), "{t}: {a} vs {b}");
+        }
+    }
+}
+
+/// A vertical wind that grows northwards (1/s per metre north, times the position), with a
+/// steady northerly component: air that is not uniform along the hull, simple enough to sample
+/// by hand.
+struct RisingNorthwards {
+    rho: f64,
+    north_m_s: f64,
+}
+impl Environment for RisingNorthwards {
+    fn air(&self, p: &Vector3<f64>, _t: f64) -> AirSample {
+        AirSample {
+            wind_ned_m_s: Vector3::new(self.north_m_s, 0.0, -0.05 * p.x),
+            ..AirSample::still(self.rho)
+        }
+    }
+}
+
+#[test]
+fn crossflow_panels_sampled_for_the_ground_velocity_were_kept_when_the_air_came_from_astern() {
+    // The model samples the crossflow panels before the CV's air is known, at the panels of the
+    // construction the ground velocity picks (tail leading for u < 0). When the air-relative
+    // axial flow has the other sign (a wind from astern faster than the ship, or from ahead
+    // faster than it backs) the panels must be sampled again where the construction really
+    // is. Reference: the crossflow of the construction `stations` picks, its panels sampled by
+    // hand. Tolerance 1e-12 relative: the same wind, turned into body axes in another order.
+    let m = common::skyship();
+    let rho = m.air_density_kg_m3();
+    for (ground_u, wind_north) in [(2.0, 6.0), (-2.0, -6.0), (8.0, 2.0), (-8.0, -2.0)] {
+        let env = RisingNorthwards {
+            rho,
+            north_m_s: wind_north,
+        };
+        let s = State {
+            velocity_m_s: Vector3::new(ground_u, 0.3, 0.5),
+            omega_rad_s: Vector3::new(0.0, 0.01, -0.02),
+            attitude: UnitQuaternion::from_euler_angles(0.02, 0.05, 0.0),
+            position_ned_m: Vector3::new(20.0, 0.0, -100.0),
+        };
+        let got = m.terms_in(&env, 0.0, &s, &Inputs::default()).hull_viscous;
+        let wind_at = |r: &Vector3<f64>| {
+            let p = s.position_ned_m + s.attitude * r;
+            s.attitude
+                .inverse_transform_vector(&env.air(&p, 0.0).wind_ned_m_s)
+        };
+        let w_cv = wind_at(&Vector3::zeros());
+        let air = airship_core::terms::AirMotion {
+            v_air: s.velocity_m_s - w_cv,
+            omega: s.omega_rad_s,
+        };
+        assert_eq!(
+            air.v_air.x < 0.0,
+            wind_north > ground_u,
+            "the case it is meant to be"
+        );
+        let cf = m.crossflow();
+        let panels = &cf.stations(&air).panels;
+        let dw = panels
+            .x_m
+            .map(|x| wind_at(&Vector3::new(x, 0.0, 0.0)) - w_cv);
+        let want = cf.eval_panels(&[rho; 4], &dw, &air);
+        let scale = want.force.norm() + want.moment.norm();
+        assert!(scale > 10.0, "{want:?}");
+        let d = (got.force - want.force).norm() + (got.moment - want.moment).norm();
+        assert!(
+            d <= 1e-12 * scale,
+            "u {ground_u}, wind {wind_north}: {got:?} vs {want:?}"
+        );
+    }
+}

@@ -683,6 +683,19 @@ impl airship_core::Environment for FlightAir {
             FlightAir::Field(a) => a.density_and_wind_at(p, t, out),
         }
     }
+    fn density_and_body_wind_at(
+        &self,
+        p: &nalgebra::Vector3<f64>,
+        attitude: &nalgebra::UnitQuaternion<f64>,
+        offsets: &[nalgebra::Vector3<f64>],
+        t: f64,
+        out: &mut [(f64, nalgebra::Vector3<f64>)],
+    ) {
+        match self {
+            FlightAir::Standard(a) => a.density_and_body_wind_at(p, attitude, offsets, t, out),
+            FlightAir::Field(a) => a.density_and_body_wind_at(p, attitude, offsets, t, out),
+        }
+    }
     fn is_uniform(&self) -> bool {
         match self {
             FlightAir::Standard(a) => a.is_uniform(),

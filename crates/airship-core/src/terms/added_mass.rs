@@ -143,6 +143,32 @@ pub fn kirchhoff(air: &AirMotion, p: &Vector3<f64>, h: &Vector3<f64>) -> Wrench 
     }
 }
 
+/// The rigid-body inertial terms ([`crate::terms::inertia::inertial`], at the inertial velocity
+/// v) and the added-mass coupling ([`coupling`], at the air-relative velocity v_r = v − v_w, v_w
+/// the wind in body axes) in one Kirchhoff expression, from `p`, `h` = (M + M_A) (v_r, w), the
+/// total momentum at the air-relative velocity. The rigid body's momentum is M (v, w) =
+/// M (v_r, w) + (m v_w, m r_g × v_w), so with p' = p + m v_w and h' = h + m r_g × v_w:
+/// force −w × p', moment −w × h' − v_r × p' − v_w × p_RB, p_RB = m (v + w × r_g) (the rigid
+/// body's moment is −v × p_RB, not −v_r × p_RB). In still air it is [`kirchhoff`].
+#[inline(always)]
+pub fn kirchhoff_in_wind(
+    air: &AirMotion,
+    p: &Vector3<f64>,
+    h: &Vector3<f64>,
+    mass_kg: f64,
+    cg: &Vector3<f64>,
+    wind_body: &Vector3<f64>,
+) -> Wrench {
+    let (vr, w) = (&air.v_air, &air.omega);
+    let p_all = p + wind_body * mass_kg;
+    let h_all = h + cg.cross(wind_body) * mass_kg;
+    let p_rb = (vr + wind_body + w.cross(cg)) * mass_kg;
+    Wrench {
+        force: -w.cross(&p_all),
+        moment: -vr.cross(&p_all) - w.cross(&h_all) - wind_body.cross(&p_rb),
+    }
+}
+
 /// Air accelerating at a (body axes, the air particle's acceleration Dw/Dt): the air-relative
 /// acceleration is then vdot - a (besides the rotation's part), so moving -M_A (vdot_rel, wdot) to
 /// the left of Eq. (1) leaves +M_A[:, 0..3] a on the right. With the pressure gradient on the

@@ -272,19 +272,22 @@ impl FinBatch {
 }
 
 impl FinBatch {
-    /// The flows of the batch's fins, each in its own air: `air[i]` is the density and the body's
-    /// air-relative motion at fin i (lanes past `len` are meaningless). Bit for bit what
+    /// The flows of the batch's fins, each in its own air: `rho[i]` is the density at fin i and
+    /// (`v_air[0][i]`, `v_air[1][i]`, `v_air[2][i]`) the body's air-relative velocity there
+    /// (body axes; lanes past `len` are meaningless), `omega` the body rates. Bit for bit what
     /// [`FinAero::flow`] gives fin by fin (the same operations, the same stall branches as masks),
     /// for air that differs from fin to fin.
     #[inline(always)]
     pub fn flows_each(
         &self,
-        air: &[(f64, AirMotion); FinBatch::LANES],
+        rho: &[f64; FinBatch::LANES],
+        v_air: &[[f64; FinBatch::LANES]; 3],
+        omega: &Vector3<f64>,
     ) -> [FinFlow; FinBatch::LANES] {
         #[cfg(target_arch = "x86_64")]
-        return self.flows_each_sse2(air);
+        return self.flows_each_sse2(rho, v_air, omega);
         #[cfg(not(target_arch = "x86_64"))]
-        return self.flows_each_scalar(air);
+        return self.flows_each_scalar(rho, v_air, omega);
     }
 
     /// [`FinBatch::flows_each`] one lane at a time, as [`FinAero::flow`] computes: the reference
@@ -293,10 +296,13 @@ impl FinBatch {
     #[inline(always)]
     pub fn flows_each_scalar(
         &self,
-        air: &[(f64, AirMotion); FinBatch::LANES],
+        rho: &[f64; FinBatch::LANES],
+        v_air: &[[f64; FinBatch::LANES]; 3],
+        w: &Vector3<f64>,
     ) -> [FinFlow; FinBatch::LANES] {
         std::array::from_fn(|i| {
-            let (rho, AirMotion { v_air: v, omega: w }) = air[i];
+            let v = Vector3::new(v_air[0][i], v_air[1][i], v_air[2][i]);
+            let rho = rho[i];
             let u = v.x + (w.y * self.r_z[i] - w.z * self.r_y[i]);
             let v_n = (self.n_x[i] * v.x + self.n_y[i] * v.y + self.n_z[i] * v.z)
                 + (self.arm_x[i] * w.x + self.arm_y[i] * w.y + self.arm_z[i] * w.z);
@@ -325,28 +331,21 @@ impl FinBatch {
     #[inline(always)]
     fn flows_each_sse2(
         &self,
-        air: &[(f64, AirMotion); FinBatch::LANES],
+        rho: &[f64; FinBatch::LANES],
+        v_air: &[[f64; FinBatch::LANES]; 3],
+        w: &Vector3<f64>,
     ) -> [FinFlow; FinBatch::LANES] {
         use safe_arch::*;
         let mut out = [FinFlow::default(); FinBatch::LANES];
         let sign = set_splat_m128d(-0.0);
         let zero = set_splat_m128d(0.0);
+        let c = set_splat_m128d;
+        let (wx, wy, wz) = (c(w.x), c(w.y), c(w.z));
         for h in 0..2 {
             let i = 2 * h;
             let ld = |a: &[f64; 4]| m128d::from_array([a[i], a[i + 1]]);
-            let ((r0, a0), (r1, a1)) = (&air[i], &air[i + 1]);
-            let two = |x: f64, y: f64| m128d::from_array([x, y]);
-            let (vx, vy, vz) = (
-                two(a0.v_air.x, a1.v_air.x),
-                two(a0.v_air.y, a1.v_air.y),
-                two(a0.v_air.z, a1.v_air.z),
-            );
-            let (wx, wy, wz) = (
-                two(a0.omega.x, a1.omega.x),
-                two(a0.omega.y, a1.omega.y),
-                two(a0.omega.z, a1.omega.z),
-            );
-            let rho = two(*r0, *r1);
+            let (vx, vy, vz) = (ld(&v_air[0]), ld(&v_air[1]), ld(&v_air[2]));
+            let rho = ld(rho);
             let u = add_m128d(
                 vx,
                 sub_m128d(mul_m128d(wy, ld(&self.r_z)), mul_m128d(wz, ld(&self.r_y))),

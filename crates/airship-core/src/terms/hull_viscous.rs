@@ -165,7 +165,13 @@ impl CrossflowGeometry {
     /// The construction the axial flow picks: the paper's for u >= 0, the mirrored one for u < 0.
     #[inline]
     pub fn stations(&self, air: &AirMotion) -> &CrossflowStations {
-        if air.v_air.x < 0.0 {
+        self.stations_for(air.v_air.x < 0.0)
+    }
+
+    /// The tail-leading construction if `reverse`, else the paper's.
+    #[inline]
+    pub fn stations_for(&self, reverse: bool) -> &CrossflowStations {
+        if reverse {
             &self.reverse
         } else {
             &self.forward
@@ -177,7 +183,7 @@ impl CrossflowGeometry {
     /// minus the wind at the CV (body axes): the panel's local velocity is the paper's velocity
     /// at eps0 less that change (the rotation's part stays the one at eps0, as in Eq. 12), so
     /// with the same wind everywhere the panels sum to [`CrossflowGeometry::eval`].
-    #[inline]
+    #[inline(always)]
     pub fn eval_panels(
         &self,
         rho: &[f64; PANELS],
