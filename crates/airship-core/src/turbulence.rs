@@ -1229,12 +1229,20 @@ impl Environment for TurbulentAir {
             return self.body_wind_anywhere(position_ned_m, attitude, offsets_body_m, t, out);
         };
         let xi_cv = self.xi_m(position_ned_m, t);
-        let body_to_ned = attitude.to_rotation_matrix().into_inner();
+        // The rows of the body-to-NED rotation are NED's axes in body axes; ê and the lateral
+        // axis are horizontal, so each is two rows' combination.
+        let r = attitude.to_rotation_matrix().into_inner();
+        let (north, east, down) = (
+            r.row(0).transpose(),
+            r.row(1).transpose(),
+            r.row(2).transpose(),
+        );
+        let (a, w) = (&self.along, &self.wind_ned);
         let axes = BodyAxes {
-            e: body_to_ned.tr_mul(&self.along),
-            l: body_to_ned.tr_mul(&self.lateral),
-            d: body_to_ned.row(2).transpose(),
-            w: body_to_ned.tr_mul(&self.wind_ned),
+            e: north * a.x + east * a.y,
+            l: east * a.x - north * a.y,
+            d: down,
+            w: north * w.x + east * w.y + down * w.z,
         };
         let n = offsets_body_m.len().min(out.len());
         #[cfg(target_arch = "x86_64")]
