@@ -624,11 +624,12 @@ impl Model {
                 [v.z; FinBatch::LANES],
             ];
             if !uniform {
-                let mut more = [(rho, wind_b); FinBatch::LANES];
+                let mut more;
                 let n = fins.len();
                 let here = if k == 0 {
                     &sampled[PANELS..PANELS + n]
                 } else {
+                    more = [(rho, wind_b); FinBatch::LANES];
                     env.density_and_body_wind_at(
                         &s.position_ned_m,
                         &s.attitude,
