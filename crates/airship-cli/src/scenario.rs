@@ -587,6 +587,15 @@ fn air_spec(
                         format!("must be at most 1e5 m, got {l}"),
                     ));
                 }
+                if l < airship_core::turbulence::MIN_SCALE_LENGTH_M {
+                    return Err(err(
+                        src,
+                        "turbulence.scale_length_m",
+                        format!(
+                            "must be at least 1 m (the hull is sampled a few metres apart; a                              shorter scale is not resolved), got {l}"
+                        ),
+                    ));
+                }
                 scales.length_m = [l; 3];
             }
             Some(TurbulenceSpec {

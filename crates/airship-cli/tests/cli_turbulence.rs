@@ -110,6 +110,14 @@ fn bad_blocks_are_refused_naming_the_file_and_the_field() {
             scenario(1, "").replace("intensity = \"light\"", "sigma_m_s = nan"),
             "field `turbulence.sigma_m_s`: must be a finite number",
         ),
+        (
+            // A scale of 1e-6 m made a pattern grid of 6e-8 m: 10^11 points to generate before
+            // the flight began (memory exhausted, no message).
+            "tiny_scale.toml",
+            scenario(1, "scale_length_m = 1e-6
+"),
+            "field `turbulence.scale_length_m`: must be at least 1 m",
+        ),
     ] {
         std::fs::write(d.path().join(name), text).unwrap();
         let (c, _, e) = airship_in(d.path(), &["simulate", name, "--out", "x"]);

@@ -923,6 +923,9 @@ impl BodyAxes {
     }
 }
 
+/// The shortest turbulence scale length accepted (m): see [`TurbulentAir::new`].
+pub const MIN_SCALE_LENGTH_M: f64 = 1.0;
+
 /// How far ahead of (and behind) the vehicle the pattern is kept (m): further than any step
 /// travels.
 const MARGIN_M: f64 = 2000.0;
@@ -994,10 +997,14 @@ impl TurbulentAir {
                     if !(s.is_finite() && (0.0..=100.0).contains(&s)) {
                         return Err(bad("turbulence.sigma_m_s".into(), "must lie in 0..100 m/s"));
                     }
-                    if !(l.is_finite() && l > 0.0 && l <= 1e5) {
+                    // The pattern's grid is a sixteenth of the shortest scale: below 1 m it
+                    // would hold millions of points per kilometre (a typo's 1e-6 m, 10^10), and
+                    // the model samples the hull a few metres apart, so such scales are not
+                    // resolved anyway.
+                    if !(l.is_finite() && (MIN_SCALE_LENGTH_M..=1e5).contains(&l)) {
                         return Err(bad(
                             "turbulence.scale_length_m".into(),
-                            "must lie in (0, 1e5] m",
+                            "must lie in [1, 1e5] m",
                         ));
                     }
                 }
