@@ -592,7 +592,9 @@ fn air_spec(
                         src,
                         "turbulence.scale_length_m",
                         format!(
-                            "must be at least 1 m (the hull is sampled a few metres apart; a                              shorter scale is not resolved), got {l}"
+                            "must be at least {} m (the hull is sampled a few metres apart; a \
+                             shorter scale is not resolved), got {l}",
+                            airship_core::turbulence::MIN_SCALE_LENGTH_M
                         ),
                     ));
                 }

@@ -116,7 +116,8 @@ fn bad_blocks_are_refused_naming_the_file_and_the_field() {
             "tiny_scale.toml",
             scenario(1, "scale_length_m = 1e-6
 "),
-            "field `turbulence.scale_length_m`: must be at least 1 m",
+            "field `turbulence.scale_length_m`: must be at least 1 m (the hull is sampled a few \
+             metres apart; a shorter scale is not resolved), got 0.000001",
         ),
     ] {
         std::fs::write(d.path().join(name), text).unwrap();

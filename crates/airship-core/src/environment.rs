@@ -75,7 +75,8 @@ pub trait Environment {
     /// This is what the model asks for at the hull's panels and the fins when the air is not
     /// uniform. The default places each point in NED, takes
     /// [`Environment::density_and_wind_at`] there and turns the wind into body axes; an
-    /// implementation may do the same in another order (the same air to rounding).
+    /// implementation may do the same in another order (the same air to rounding), and must
+    /// write every entry of `out` (the model reads each).
     #[inline]
     fn density_and_body_wind_at(
         &self,
