@@ -755,3 +755,53 @@ fn crossflow_panels_sampled_for_the_ground_velocity_were_kept_when_the_air_came_
         );
     }
 }
+
+#[test]
+fn fins_past_the_first_four_see_the_air_at_their_own_reference_points() {
+    // The first four fins' air comes with the crossflow panels' in one call; each further batch
+    // of four asks for its own. A Skyship-500 with two more fins (at 0 and 180 deg of roll, so
+    // in the second batch) in air that varies along north: each fin's normal force against its
+    // flow computed fin by fin from the wind sampled by hand at its reference point. Tolerance
+    // 1e-12 relative: the same wind, turned into body axes in another order, and the packed
+    // flows are bit for bit the per-fin ones (model.rs tests).
+    let mut spec = common::skyship_spec();
+    for roll in [0.0, 180.0] {
+        let mut f = spec.fins[0].clone();
+        f.name = format!("extra {roll}");
+        f.roll_angle_deg = roll;
+        f.control = None;
+        spec.fins.push(f);
+    }
+    let m = Model::new(&spec).unwrap();
+    assert_eq!(m.fins().len(), 6);
+    let rho = m.air_density_kg_m3();
+    let env = RisingNorthwards {
+        rho,
+        north_m_s: 1.0,
+    };
+    for s in states() {
+        if s.velocity_m_s.x < 2.0 {
+            continue; // forward flight: no fin in reverse flow
+        }
+        let got = m.terms_in(&env, 0.0, &s, &Inputs::default()).fin_normal;
+        let mut want = airship_core::terms::Wrench::ZERO;
+        for fin in m.fins() {
+            let r = fin.aero.geom.reference_point_m;
+            let p = s.position_ned_m + s.attitude * r;
+            let w = s
+                .attitude
+                .inverse_transform_vector(&env.air(&p, 0.0).wind_ned_m_s);
+            let air = airship_core::terms::AirMotion {
+                v_air: s.velocity_m_s - w,
+                omega: s.omega_rad_s,
+            };
+            let flow = fin.aero.flow(rho, &air);
+            assert!(flow.u > 0.0);
+            want += fin.aero.normal_unit * fin.aero.lift_scale(&flow);
+        }
+        let scale = want.force.norm() + want.moment.norm();
+        assert!(scale > 10.0, "{want:?}");
+        let d = (got.force - want.force).norm() + (got.moment - want.moment).norm();
+        assert!(d <= 1e-12 * scale, "{got:?} vs {want:?}");
+    }
+}
