@@ -633,7 +633,7 @@ impl Model {
                     env.density_and_body_wind_at(
                         &s.position_ned_m,
                         &s.attitude,
-                        &self.fin_points[k][..n],
+                        &self.fin_points[k - 1][..n],
                         t,
                         &mut more[..n],
                     );

@@ -96,7 +96,7 @@ pub struct Model {
     /// the crossflow region's panels, of the nose-leading and of the tail-leading construction,
     /// each followed by the first batch of fins' reference points; geometry only, so kept here.
     pub(crate) sample_points: [[Vector3<f64>; PANELS + FinBatch::LANES]; 2],
-    /// Each batch of fins' reference points (body axes, m from the CV).
+    /// The reference points of each batch of fins after the first (body axes, m from the CV).
     pub(crate) fin_points: Vec<[Vector3<f64>; FinBatch::LANES]>,
     pub(crate) thrusters: Vec<Thruster>,
     /// Whether any thruster depends on the state (airspeed table, fade, rudder drive, own
@@ -1097,6 +1097,7 @@ impl Model {
             }),
             fin_points: fins
                 .chunks(FinBatch::LANES)
+                .skip(1)
                 .map(|c| {
                     let mut p = [Vector3::zeros(); FinBatch::LANES];
                     for (p, fin) in p.iter_mut().zip(c) {
